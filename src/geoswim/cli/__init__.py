@@ -1,0 +1,60 @@
+"""The ``geoswim`` command line: a thin front end over the public library API.
+
+Each area registers its commands from its own module (``_core``, ``_geometry``, ...), which
+exposes ``register(app, magnetic_app)``.  Bad input (a :class:`~geoswim.GeoswimError`, or a
+configuration file that fails validation) ends in a one-line message and exit code 2.
+"""
+
+from __future__ import annotations
+
+import importlib
+import sys
+
+import click
+import typer
+
+from ..errors import GeoswimError
+
+__all__ = ["app", "main", "magnetic_app"]
+
+app = typer.Typer(
+    name="geoswim",
+    help="Geometric motion planning and simulation of low-Reynolds-number swimmers.",
+    no_args_is_help=True,
+    pretty_exceptions_enable=False,
+    add_completion=False,
+)
+magnetic_app = typer.Typer(
+    help="Magneto-elastic swimmers driven by uniform magnetic fields (thesis Ch. 4).",
+    no_args_is_help=True,
+    pretty_exceptions_enable=False,
+)
+app.add_typer(magnetic_app, name="magnetic")
+
+_PLUGINS = ("_core", "_geometry", "_planning", "_magnetic", "_design", "_bench", "_sweep",
+            "_report")
+
+for _name in _PLUGINS:
+    try:
+        _mod = importlib.import_module(f"{__name__}.{_name}")
+    except ModuleNotFoundError as exc:  # an area not built yet
+        if exc.name != f"{__name__}.{_name}":
+            raise
+        continue
+    _mod.register(app, magnetic_app)
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Entry point of the ``geoswim`` script."""
+    try:
+        rv = app(args=argv, standalone_mode=False)
+    except click.exceptions.ClickException as exc:
+        exc.show()
+        sys.exit(exc.exit_code)
+    except click.exceptions.Abort:
+        print("geoswim: aborted", file=sys.stderr)
+        sys.exit(130)
+    except GeoswimError as exc:
+        print(f"geoswim: error: {exc}", file=sys.stderr)
+        sys.exit(2)
+    sys.exit(rv if isinstance(rv, int) else 0)
