@@ -1,0 +1,269 @@
+"""Magneto-elastic chain parameters, validation and non-dimensionalisation (thesis Sec. 4.2).
+
+A planar chain of ``N >= 1`` rigid slender links, link ``i`` running from its joint point
+``p_i`` along ``t_i = (cos theta_i, sin theta_i)``; ``p_1 = (x, y)`` is the free end of link 1
+and ``p_{i+1} = p_i + L_i t_i``.  Link ``i`` carries the body-frame magnetisation
+``(m_t, m_n)_i h_i`` and volume ``V_i`` (Eq. 2.24); joint ``k`` (between links ``k-1`` and
+``k``) a torsional spring ``kappa_k`` with rest angle ``phi_k`` (Eq. 4.1).
+
+Scales (Eq. 4.6-4.8).  With the reference drag ``c_t`` (the *tangential* coefficient, Table
+4.1's ``xi``), the characteristic length ``L``, reference volume ``V`` and magnetisation ``h``
+(those of link 1) and the field scale ``B``,
+
+    T_m = c_t L^3 / (V h B),      T_k = c_t L^3 / kappa,      alpha = T_m / T_k.
+
+``T_m`` must be built from ``c_t``: the single link of Eq. 4.25-4.26 has
+``theta' = 12 V h B / (c_n L^3) cos(theta)`` (rotation about its centre, drag ``c_n L^3/12``),
+which is the printed ``6 cos(theta) / T_m`` exactly when ``T_m = c_n L^3 / (2 V h B)``, i.e.
+``c_t L^3 / (V h B)`` for ``c_n = 2 c_t`` (see ``docs/magnetic.md``).  Thesis's
+``T_m = xi L^2 / (B M)`` is the same number when ``M = V h / L`` is the moment per unit
+length.  With Table 4.1 (``xi = 0.1``, ``L = 1 m``, ``V = 1 m^3``, ``h = 1 A/m``,
+``B = 1 T``), ``T_m = 0.1 s``; with ``kappa = 0.01 N m``, ``T_k = 10 s`` and ``alpha = 0.01``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..errors import GeoswimError
+
+__all__ = ["TABLE_4_1", "Cargo", "MagneticChain", "NondimChain"]
+
+Array = NDArray[np.float64]
+
+#: Table 4.1 physical parameters (SI).  ``kappa`` is the spring used when one is present.
+TABLE_4_1 = {
+    "kappa": 0.01,  # N m
+    "c_t": 0.1,  # N s m^-2 (the table's "xi")
+    "field": 1.0,  # T
+    "magnetization": 1.0,  # A m^-1
+    "length": 1.0,  # m
+    "volume": 1.0,  # m^3 (not in the table: the volume that makes T_m = xi L^2/(B M) = 0.1 s)
+}
+
+
+def _positive(name: str, value: float) -> float:
+    v = float(value)
+    if not (math.isfinite(v) and v > 0):
+        raise GeoswimError(f"{name} must be positive and finite, got {value}")
+    return v
+
+
+def _per_link(name: str, value: float | ArrayLike, n: int) -> tuple[float, ...]:
+    arr = np.atleast_1d(np.asarray(value, dtype=float))
+    if arr.size == 1:
+        arr = np.full(n, float(arr[0]))
+    if arr.shape != (n,):
+        raise GeoswimError(f"{name} needs 1 or {n} values (one per link/joint), got {arr.size}")
+    if not np.all(np.isfinite(arr)):
+        raise GeoswimError(f"{name} must be finite, got {arr.tolist()}")
+    return tuple(float(v) for v in arr)
+
+
+@dataclass(frozen=True)
+class Cargo:
+    """A rigid spherical cargo fixed on the chain's axis beyond one end.
+
+    Its centre sits a distance ``radius`` past the free end of link 1 (``end="head"``) or of
+    link N (``end="tail"``).  Stokes drag: force ``-6 pi mu a v_c``, torque
+    ``-8 pi mu a^3 omega`` (``omega`` is the angular velocity of the link it is fixed to).
+    """
+
+    radius: float
+    viscosity: float
+    end: str = "tail"
+
+    def __post_init__(self) -> None:
+        _positive("cargo radius", self.radius)
+        _positive("cargo viscosity", self.viscosity)
+        if self.end not in ("head", "tail"):
+            raise GeoswimError(f"cargo end must be 'head' or 'tail', got {self.end!r}")
+
+    @property
+    def translational_drag(self) -> float:
+        """``6 pi mu a`` [N s m^-1]."""
+        return 6 * math.pi * self.viscosity * self.radius
+
+    @property
+    def rotational_drag(self) -> float:
+        """``8 pi mu a^3`` [N m s]."""
+        return 8 * math.pi * self.viscosity * self.radius**3
+
+
+@dataclass(frozen=True)
+class NondimChain:
+    """The chain in the units ``L``, ``T_m``, ``c_t``, ``V h B`` (arrays per link/joint).
+
+    ``alpha[k]`` and ``rest[k]`` belong to joint ``k`` between links ``k-1`` and ``k``
+    (``k = 1..N-1``; entry 0 is unused and zero).  ``cargo_end`` is 0 (none), 1 (head) or
+    2 (tail); ``cargo_drag = (zeta_t / (c_t L), zeta_r / (c_t L^3), radius / L)``.
+    """
+
+    ell: Array
+    ct: Array
+    cn: Array
+    mt: Array
+    mn: Array
+    alpha: Array
+    rest: Array
+    cargo_end: int = 0
+    cargo_drag: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+    @property
+    def n_links(self) -> int:
+        return int(self.ell.size)
+
+    def packed(self) -> Array:
+        """Flat parameter vector for the compiled kernels (layout in ``_kernel.py``)."""
+        return np.concatenate([
+            self.ell, self.ct, self.cn, self.mt, self.mn, self.alpha, self.rest,
+            [float(self.cargo_end), *self.cargo_drag],
+        ]).astype(float)
+
+
+@dataclass(frozen=True)
+class MagneticChain:
+    """A planar chain of uniformly magnetised slender links (SI parameters, thesis Ch. 4).
+
+    Parameters
+    ----------
+    m_t, m_n:
+        Dimensionless tangential / normal magnetisation of each link (Eq. 2.24); the number of
+        ``m_t`` values is the number of links.  ``m_n`` defaults to zeros.  Zero means passive.
+    lengths:
+        Link lengths [m] (one value or one per link); Table 4.1's ``L = 1 m``.
+    c_t, c_n:
+        RFT drag per unit length [N s m^-2]; ``c_n = None`` means ``2 c_t``.  One value or one
+        per link.
+    kappa, rest_angles:
+        Torsional spring stiffness [N m] and rest angle [rad] of each of the ``N - 1`` joints.
+    magnetization, volume:
+        ``h`` [A m^-1] and ``V`` [m^3] of each link (Eq. 2.24-2.27).
+    field_scale:
+        The field ``B`` [T] that makes the inputs dimensionless and enters ``T_m``.
+    length_scale:
+        Characteristic length ``L`` [m]; ``None`` means the length of link 1.
+    cargo:
+        Optional :class:`Cargo`.
+    """
+
+    m_t: tuple[float, ...]
+    m_n: tuple[float, ...] | None = None
+    lengths: float | tuple[float, ...] = TABLE_4_1["length"]
+    c_t: float | tuple[float, ...] = TABLE_4_1["c_t"]
+    c_n: float | tuple[float, ...] | None = None
+    kappa: float | tuple[float, ...] = 0.0
+    rest_angles: float | tuple[float, ...] = 0.0
+    magnetization: float | tuple[float, ...] = TABLE_4_1["magnetization"]
+    volume: float | tuple[float, ...] = TABLE_4_1["volume"]
+    field_scale: float = TABLE_4_1["field"]
+    length_scale: float | None = None
+    cargo: Cargo | None = None
+    _arrays: dict = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        mt = np.atleast_1d(np.asarray(self.m_t, dtype=float))
+        if mt.ndim != 1 or mt.size < 1:
+            raise GeoswimError("give one tangential magnetisation m_t per link (at least one)")
+        n = mt.size
+        a = {"m_t": _per_link("m_t", mt, n)}
+        a["m_n"] = _per_link("m_n", 0.0 if self.m_n is None else self.m_n, n)
+        a["lengths"] = _per_link("lengths", self.lengths, n)
+        a["c_t"] = _per_link("c_t", self.c_t, n)
+        a["c_n"] = _per_link("c_n", self.c_n if self.c_n is not None else
+                             2 * np.asarray(a["c_t"]), n)
+        a["magnetization"] = _per_link("magnetization", self.magnetization, n)
+        a["volume"] = _per_link("volume", self.volume, n)
+        for name in ("lengths", "c_t", "c_n", "magnetization", "volume"):
+            for v in a[name]:
+                _positive(name, v)
+        nj = n - 1
+        a["kappa"] = _per_link("kappa", self.kappa, nj) if nj else ()
+        a["rest_angles"] = _per_link("rest_angles", self.rest_angles, nj) if nj else ()
+        for v in a["kappa"]:
+            if v < 0:
+                raise GeoswimError(f"spring stiffness kappa must be >= 0, got {v}")
+        _positive("field_scale", self.field_scale)
+        if self.length_scale is not None:
+            _positive("length_scale", self.length_scale)
+        object.__setattr__(self, "_arrays", a)
+
+    # -- basic properties -------------------------------------------------------------
+    @property
+    def n_links(self) -> int:
+        return len(self._arrays["m_t"])
+
+    @property
+    def n_states(self) -> int:
+        """``N + 2``: ``q = (x, y, theta_1..theta_N)``."""
+        return self.n_links + 2
+
+    def param(self, name: str) -> tuple[float, ...]:
+        """A validated per-link (or per-joint) parameter tuple, defaults applied."""
+        return self._arrays[name]
+
+    @property
+    def L(self) -> float:
+        """Characteristic length [m]."""
+        return float(self.length_scale or self._arrays["lengths"][0])
+
+    @property
+    def T_m(self) -> float:
+        """Visco-magnetic time ``c_t L^3 / (V h B)`` [s] with link 1's ``c_t, V, h``."""
+        a = self._arrays
+        return a["c_t"][0] * self.L**3 / (a["volume"][0] * a["magnetization"][0]
+                                           * self.field_scale)
+
+    @property
+    def T_k(self) -> tuple[float, ...]:
+        """Visco-elastic times ``c_t L^3 / kappa_k`` [s] per joint (``inf`` without spring)."""
+        c = self._arrays["c_t"][0] * self.L**3
+        return tuple(c / k if k > 0 else math.inf for k in self._arrays["kappa"])
+
+    @property
+    def alpha(self) -> tuple[float, ...]:
+        """``T_m / T_k`` per joint (Eq. 4.7)."""
+        return tuple(self.T_m / tk for tk in self.T_k)
+
+    def nondim(self) -> NondimChain:
+        """Dimensionless parameters (lengths / L, drag / c_t, moments / (V h), alpha)."""
+        a = self._arrays
+        n = self.n_links
+        ct0, L = a["c_t"][0], self.L
+        moment = np.asarray(a["volume"]) * np.asarray(a["magnetization"]) / (
+            a["volume"][0] * a["magnetization"][0])
+        alpha = np.zeros(n)
+        rest = np.zeros(n)
+        alpha[1:] = self.alpha
+        rest[1:] = a["rest_angles"]
+        end, drag = 0, (0.0, 0.0, 0.0)
+        if self.cargo is not None:
+            end = 1 if self.cargo.end == "head" else 2
+            drag = (self.cargo.translational_drag / (ct0 * L),
+                    self.cargo.rotational_drag / (ct0 * L**3), self.cargo.radius / L)
+        return NondimChain(
+            ell=np.asarray(a["lengths"]) / L, ct=np.asarray(a["c_t"]) / ct0,
+            cn=np.asarray(a["c_n"]) / ct0, mt=np.asarray(a["m_t"]) * moment,
+            mn=np.asarray(a["m_n"]) * moment, alpha=alpha, rest=rest, cargo_end=end,
+            cargo_drag=drag,
+        )
+
+    # -- unit conversion (Eq. 4.7-4.8) ---------------------------------------------------
+    def to_nondim_state(self, q: ArrayLike) -> Array:
+        """``q_bar = T q``: positions / L, angles unchanged."""
+        q = np.array(q, dtype=float)
+        if q.shape[-1] != self.n_states:
+            raise GeoswimError(f"state needs {self.n_states} entries (x, y, theta_1..theta_N), "
+                               f"got {q.shape[-1]}")
+        q[..., :2] /= self.L
+        return q
+
+    def to_si_state(self, qbar: ArrayLike) -> Array:
+        """``q = T^-1 q_bar``."""
+        q = np.array(qbar, dtype=float)
+        q[..., :2] *= self.L
+        return q
