@@ -100,7 +100,7 @@ class RFTDrag:
     def __post_init__(self) -> None:
         for name, val in (("c_t", self.c_t), ("c_n", self.c_n), ("c_roll", self.c_roll)):
             if val is not None and not (np.isfinite(val) and val > 0):
-                raise GeoswimError(f"drag coefficient {name} must be positive and finite, got {val}")
+                raise GeoswimError(f"drag coefficient {name} must be positive, got {val}")
         object.__setattr__(self, "_cn", 2.0 * self.c_t if self.c_n is None else float(self.c_n))
 
     @classmethod
@@ -122,7 +122,11 @@ class RFTDrag:
         return slender_roll_ratio() * self.c_t * length**2
 
     def resistance(
-        self, length: float, axis: ArrayLike = (1.0, 0.0, 0.0), *, start: float | None = None,
+        self,
+        length: float,
+        axis: ArrayLike = (1.0, 0.0, 0.0),
+        *,
+        start: float | None = None,
         spatial: bool = True,
     ) -> Array:
         """Body-frame resistance tensor of a link by integrating RFT along it.
@@ -178,13 +182,21 @@ class MatrixDrag:
         spatial: bool = True,
     ) -> Array:
         M = np.array(self.matrix, dtype=float)
-        if not np.allclose(np.asarray(axis, float) / np.linalg.norm(axis), self.axis):
+        e = np.asarray(axis, float) / np.linalg.norm(axis)
+        # A link is the same body whichever way its axis points; only a diagonal matrix is
+        # unchanged when the axis is reversed, so the sign is free only for those.
+        same = np.allclose(e, self.axis)
+        if not same and not (np.allclose(e, -np.asarray(self.axis)) and _is_diagonal(M)):
             raise GeoswimError(f"this preset is written for links along {self.axis}, got {axis}")
         if spatial and M.shape == (3, 3):
             raise GeoswimError("a planar (3x3) drag preset cannot be used for a spatial chain")
         if not spatial and M.shape == (6, 6):
             return M[np.ix_(planar_indices, planar_indices)]
         return M
+
+
+def _is_diagonal(M: Array) -> bool:
+    return bool(np.all(np.diag(np.diag(M)) == M))
 
 
 def thesis_planar_K(k_T: float = 1.0, length: float = 1.0) -> MatrixDrag:

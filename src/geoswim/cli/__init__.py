@@ -15,7 +15,7 @@ import typer
 
 from ..errors import GeoswimError
 
-__all__ = ["app", "main", "magnetic_app"]
+__all__ = ["app", "magnetic_app", "main"]
 
 app = typer.Typer(
     name="geoswim",

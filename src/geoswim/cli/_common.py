@@ -6,26 +6,10 @@ import json
 import math
 from typing import Any
 
-import numpy as np
-
 from ..errors import GeoswimError
+from ..jsonio import to_jsonable
 
 __all__ = ["emit_json", "finite", "to_jsonable"]
-
-
-def to_jsonable(obj: Any) -> Any:
-    """Numpy arrays and scalars to plain lists and floats, recursively."""
-    if isinstance(obj, dict):
-        return {str(k): to_jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, list | tuple):
-        return [to_jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return to_jsonable(obj.tolist())
-    if isinstance(obj, np.generic):
-        return obj.item()
-    if isinstance(obj, float) and not math.isfinite(obj):
-        return None
-    return obj
 
 
 def emit_json(obj: Any) -> None:

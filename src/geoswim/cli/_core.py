@@ -1,0 +1,105 @@
+"""CLI commands of the core library: ``connection`` and ``simulate``."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import typer
+
+from ..bodies import LinkChain, get_swimmer
+from ..connection import local_connection
+from ..errors import GeoswimError
+from ..gaits import FourierGait, get_gait, load_gait
+from ..simulate import simulate
+from ._common import emit_json, finite
+
+__all__ = ["load_swimmer", "register", "resolve_gait"]
+
+
+def load_swimmer(name: str, link_length: float = 1.0, drag_ratio: float = 2.0,
+                 drag: str = "rft") -> LinkChain:
+    """A preset swimmer with the CLI's common options, validated."""
+    finite("--link-length", link_length)
+    finite("--drag-ratio", drag_ratio)
+    if link_length <= 0:
+        raise GeoswimError(f"--link-length must be positive, got {link_length}")
+    if drag_ratio <= 0:
+        raise GeoswimError(f"--drag-ratio must be positive, got {drag_ratio}")
+    return get_swimmer(name, link_length=link_length, drag_ratio=drag_ratio, drag=drag)
+
+
+def resolve_gait(chain: LinkChain, gait: str | None, gait_file: Path | None) -> FourierGait:
+    """The gait named by ``--gait`` or read from ``--gait-file`` (exactly one), checked against
+    the swimmer's number of joints and its valid shapes."""
+    if (gait is None) == (gait_file is None):
+        raise GeoswimError("give exactly one of --gait NAME or --gait-file FILE")
+    g = get_gait(gait) if gait is not None else load_gait(gait_file)
+    if g.n != chain.n_joints:
+        src = f"gait file {gait_file}" if gait_file else f"gait {gait!r}"
+        raise GeoswimError(
+            f"{src} has {g.n} shape variables but {chain.name} has {chain.n_joints} joints"
+        )
+    chain.check_shape(g.sample(256))
+    return g
+
+
+_SWIMMER = typer.Argument(..., help="swimmer preset: purcell or swimmer3d")
+_LINK = typer.Option(1.0, "--link-length", help="link length L [m]")
+_RATIO = typer.Option(2.0, "--drag-ratio", help="c_n / c_t")
+_DRAG = typer.Option("rft", "--drag", help="'rft' (derived) or 'thesis' (printed K matrices)")
+
+
+def register(app: typer.Typer, magnetic_app: typer.Typer) -> None:
+    @app.command("connection")
+    def connection_cmd(
+        swimmer: str = _SWIMMER,
+        alpha: tuple[float, float] = typer.Option(..., "--alpha", help="shape (alpha_1, alpha_2)"),
+        link_length: float = _LINK,
+        drag_ratio: float = _RATIO,
+        drag: str = _DRAG,
+        json_out: bool = typer.Option(False, "--json", help="print JSON"),
+    ) -> None:
+        """Print the local connection A(alpha), with xi = -A(alpha) alpha_dot."""
+        chain = load_swimmer(swimmer, link_length, drag_ratio, drag)
+        finite("--alpha", *alpha)
+        a = np.array(alpha, dtype=float)
+        if a.size != chain.n_joints:
+            raise GeoswimError(f"{swimmer} has {chain.n_joints} shape variables")
+        chain.check_shape(a)
+        A = local_connection(chain, a)
+        if json_out:
+            emit_json({"A": A})
+        else:
+            print(np.array2string(A, precision=6, suppress_small=True))
+
+    @app.command("simulate")
+    def simulate_cmd(
+        swimmer: str = _SWIMMER,
+        gait: str | None = typer.Option(None, "--gait", help="named gait, e.g. translation"),
+        gait_file: Path | None = typer.Option(None, "--gait-file", help="gait TOML file"),
+        cycles: float = typer.Option(1.0, "--cycles", help="number of gait cycles"),
+        link_length: float = _LINK,
+        drag_ratio: float = _RATIO,
+        drag: str = _DRAG,
+        steps_per_cycle: int = typer.Option(100, "--steps-per-cycle"),
+        plot: Path | None = typer.Option(None, "--plot", help="write the trajectory figure"),
+        json_out: bool = typer.Option(False, "--json", help="print JSON"),
+    ) -> None:
+        """Reconstruct the motion for a gait, starting at the identity."""
+        chain = load_swimmer(swimmer, link_length, drag_ratio, drag)
+        finite("--cycles", cycles)
+        g = resolve_gait(chain, gait, gait_file)
+        traj = simulate(chain, g, cycles=cycles, steps_per_cycle=steps_per_cycle)
+        if plot is not None:
+            import matplotlib
+
+            matplotlib.use("Agg")
+            ax = traj.plot()
+            ax.figure.savefig(plot, dpi=120, bbox_inches="tight")
+        out = traj.summary()
+        if json_out:
+            emit_json(out)
+        else:
+            for k, v in out.items():
+                print(f"{k}: {np.round(v, 6)}")

@@ -1,0 +1,97 @@
+"""Report machinery: the item registry, the run loop and the HTML index."""
+
+from __future__ import annotations
+
+import html
+import json
+import time
+from collections.abc import Callable
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+from ..jsonio import to_jsonable
+
+__all__ = ["ITEMS", "MISSING", "ItemResult", "item", "reproduce"]
+
+
+@dataclass
+class ItemResult:
+    """What one reproduced item shows beside the thesis."""
+
+    thesis: str
+    geoswim: str
+    difference: str = ""
+    explanation: str = ""
+    files: list[str] = field(default_factory=list)
+    data: dict = field(default_factory=dict)
+
+
+#: name -> (title, function(out_dir, quick) -> ItemResult)
+ITEMS: dict[str, tuple[str, Callable[[Path, bool], ItemResult]]] = {}
+
+#: Thesis items not reproduced yet: name -> (title, reason).
+MISSING: dict[str, tuple[str, str]] = {}
+
+
+def item(name: str, title: str):
+    """Register a report item."""
+
+    def deco(fn: Callable[[Path, bool], ItemResult]):
+        ITEMS[name] = (title, fn)
+        MISSING.pop(name, None)
+        return fn
+
+    return deco
+
+
+def reproduce(out: Path, *, quick: bool = False, only: list[str] | None = None,
+              progress: Callable[[str], None] = print) -> dict:
+    """Run every registered item into ``out`` and write ``index.html`` and ``summary.json``."""
+    from . import items as _items  # noqa: F401  (registers the items)
+
+    out.mkdir(parents=True, exist_ok=True)
+    results: dict[str, dict] = {}
+    names = [n for n in ITEMS if only is None or n in only]
+    for k, name in enumerate(names, 1):
+        title, fn = ITEMS[name]
+        progress(f"[{k}/{len(names)}] {title}")
+        t0 = time.perf_counter()
+        res = fn(out, quick)
+        results[name] = {"title": title, "seconds": time.perf_counter() - t0, **asdict(res)}
+    summary = {
+        "quick": quick,
+        "items": results,
+        "missing": {n: {"title": t, "reason": r} for n, (t, r) in MISSING.items()},
+    }
+    (out / "summary.json").write_text(json.dumps(to_jsonable(summary), indent=2))
+    (out / "index.html").write_text(_html(summary))
+    return summary
+
+
+def _html(summary: dict) -> str:
+    e = html.escape
+    rows = []
+    for name, r in summary["items"].items():
+        imgs = "".join(
+            f'<img src="{e(f)}" style="max-width:480px">' for f in r["files"] if f.endswith(".png")
+        )
+        links = " ".join(f'<a href="{e(f)}">{e(f)}</a>' for f in r["files"])
+        rows.append(
+            f"<tr id='{e(name)}'><td><b>{e(r['title'])}</b><br>{imgs}<br>{links}</td>"
+            f"<td>{e(r['thesis'])}</td><td>{e(r['geoswim'])}</td><td>{e(r['difference'])}</td>"
+            f"<td>{e(r['explanation'])}</td></tr>"
+        )
+    for name, m in summary["missing"].items():
+        rows.append(
+            f"<tr id='{e(name)}' class='missing'><td><b>{e(m['title'])}</b></td>"
+            f"<td colspan=4><i>missing: {e(m['reason'])}</i></td></tr>"
+        )
+    return (
+        "<!doctype html><html><head><meta charset='utf-8'><title>geoswim: thesis reproduction"
+        "</title><style>body{font-family:sans-serif;margin:2em}td{vertical-align:top;border-top:"
+        "1px solid #ccc;padding:6px}.missing{background:#fee}</style></head><body>"
+        "<h1>geoswim: reproduction of the thesis's figures and tables</h1>"
+        f"<p>{'quick (reduced resolution)' if summary['quick'] else 'full'} run.</p>"
+        "<table><tr><th>item</th><th>thesis</th><th>geoswim</th><th>difference</th>"
+        "<th>explanation</th></tr>" + "".join(rows) + "</table></body></html>"
+    )

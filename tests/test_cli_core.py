@@ -1,0 +1,85 @@
+"""CLI `connection` and `simulate`: JSON fields, agreement with the library, clean errors."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from geoswim.bodies import swimmer3d
+from geoswim.cli import main
+from geoswim.connection import local_connection
+from geoswim.gaits import get_gait
+from geoswim.simulate import simulate
+
+
+def run(capsys, *args):
+    with pytest.raises(SystemExit) as ex:
+        main(list(args))
+    out = capsys.readouterr()
+    return ex.value.code, out.out, out.err
+
+
+def test_connection_json(capsys):
+    code, out, _ = run(capsys, "connection", "swimmer3d", "--alpha", "4.2", "1.1", "--json")
+    assert code == 0
+    A = np.array(json.loads(out)["A"])
+    np.testing.assert_allclose(A, local_connection(swimmer3d(), [4.2, 1.1]))
+    code, out, _ = run(capsys, "connection", "purcell", "--alpha", "0.5", "-0.5",
+                       "--link-length", "2", "--drag-ratio", "3", "--json")
+    assert code == 0
+    assert np.array(json.loads(out)["A"]).shape == (3, 2)
+
+
+def test_simulate_json_and_plot(capsys, tmp_path):
+    png = tmp_path / "t.png"
+    code, out, _ = run(capsys, "simulate", "swimmer3d", "--gait", "translation", "--cycles", "4",
+                       "--plot", str(png), "--json")
+    assert code == 0
+    res = json.loads(out)
+    traj = simulate(swimmer3d(), get_gait("translation"), cycles=4)
+    np.testing.assert_allclose(res["final_position"], traj.final_position)
+    np.testing.assert_allclose(res["final_rotation"], traj.final_rotation)
+    np.testing.assert_allclose(np.linalg.norm(res["direction"]), 1.0)
+    np.testing.assert_allclose(res["displacement_body_lengths"],
+                               np.linalg.norm(traj.final_position))
+    assert png.stat().st_size > 1000
+
+
+def test_simulate_gait_file(capsys, tmp_path):
+    f = tmp_path / "g.toml"
+    f.write_text("period = 1.0\n[[alpha]]\noffset = 0.0\ncos = [0.8]\n"
+                 "[[alpha]]\noffset = 0.0\nsin = [0.8]\n")
+    code, out, _ = run(capsys, "simulate", "purcell", "--gait-file", str(f), "--cycles", "2",
+                       "--json")
+    assert code == 0
+    assert isinstance(json.loads(out)["final_rotation"], float)
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ("connection", "nosuch", "--alpha", "1", "1"),
+        ("connection", "purcell", "--alpha", "3.2", "0"),
+        ("connection", "purcell", "--alpha", "1", "1", "--link-length", "0"),
+        ("connection", "purcell", "--alpha", "1", "1", "--drag-ratio", "-2"),
+        ("connection", "purcell", "--alpha", "nan", "1"),
+        ("simulate", "purcell", "--gait", "translation"),
+        ("simulate", "swimmer3d", "--gait", "moonwalk"),
+        ("simulate", "swimmer3d"),
+    ],
+)
+def test_bad_input_one_line_exit_2(capsys, args):
+    code, _, err = run(capsys, *args)
+    assert code == 2
+    assert err.strip().count("\n") == 0
+    assert err.startswith("geoswim: error:")
+
+
+def test_gait_file_with_wrong_variable_count(capsys, tmp_path):
+    f = tmp_path / "g3.toml"
+    f.write_text("period = 1.0\n" + "[[alpha]]\noffset = 0.0\nsin = [0.2]\n" * 3)
+    code, _, err = run(capsys, "simulate", "purcell", "--gait-file", str(f))
+    assert code == 2
+    assert "3 shape variables" in err

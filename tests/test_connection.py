@@ -1,0 +1,108 @@
+"""The local connection: two independent derivations, symmetries, thesis Jacobians."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from geoswim.bodies import planar_chain, purcell, swimmer3d
+from geoswim.connection import connection_derivative, local_connection, planar_connection_world
+from geoswim.errors import GeoswimError
+
+RNG = np.random.default_rng(42)
+
+
+@pytest.mark.parametrize("drag_ratio", [2.0, 1.5, 3.0])
+def test_purcell_body_and_world_routes_agree(drag_ratio):
+    chain = purcell(link_length=0.7, drag_ratio=drag_ratio)
+    alpha = RNG.uniform(-2.5, 2.5, size=(50, 2))
+    np.testing.assert_allclose(local_connection(chain, alpha),
+                               planar_connection_world(chain, alpha), atol=1e-10)
+
+
+def test_n_link_chains_body_and_world_routes_agree():
+    chain = planar_chain(6, [1.0, 0.6, 1.4, 0.9, 1.1, 0.5], reference=2)
+    alpha = RNG.uniform(-1.0, 1.0, size=(20, 5))
+    np.testing.assert_allclose(local_connection(chain, alpha),
+                               planar_connection_world(chain, alpha), atol=1e-10)
+
+
+def test_purcell_mirror_symmetries():
+    """Reflection y -> -y: (a1, a2) -> (-a1, -a2), (vx, vy, w) -> (vx, -vy, -w).
+    Reflection x -> -x with relabelling: (a1, a2) -> (a2, a1), (vx, vy, w) -> (-vx, vy, -w)."""
+    chain = purcell()
+    a = RNG.uniform(-2.5, 2.5, size=(30, 2))
+    A = local_connection(chain, a)
+    Am = local_connection(chain, -a)
+    np.testing.assert_allclose(Am[:, 0], -A[:, 0], atol=1e-12)
+    np.testing.assert_allclose(Am[:, 1:], A[:, 1:], atol=1e-12)
+    As = local_connection(chain, a[:, ::-1])[:, :, ::-1]
+    np.testing.assert_allclose(As * np.array([-1, 1, -1])[:, None], A, atol=1e-12)
+
+
+def test_straight_purcell_closed_form():
+    """Straight swimmer, L = 1, c_t = 1, c_n = 2, stroke alpha_1' = a only.  Link centres sit at
+    x = -1, 0, 1 with lateral velocities vy - w + a/2, vy, vy + w and spins w - a, w, w.
+    Lateral balance: 3 vy + a/2 = 0; torque about the middle: -2(2w - a/2) - (3w - a)/6 = 0.
+    So vy = -a/6, w = 7a/27, and with xi = -A alpha_dot, A[:, 0] = (0, 1/6, -7/27)."""
+    A = local_connection(purcell(), [0.0, 0.0])
+    np.testing.assert_allclose(A[:, 0], [0.0, 1 / 6, -7 / 27], atol=1e-14)
+    np.testing.assert_allclose(A[:, 1], [0.0, 1 / 6, 7 / 27], atol=1e-14)
+
+
+def test_swimmer3d_jacobians_are_thesis_eq_3_6_and_3_7():
+    chain = swimmer3d(link_length=1.0)
+    J = chain.link_jacobians(np.array([np.pi, 0.0]))
+    np.testing.assert_allclose(J[0, :, 0], [-0.5, 0, 0, 0, 0, 1], atol=1e-15)
+    np.testing.assert_allclose(J[2, :, 1], [0, 0, 0.5, -1, 0, 0], atol=1e-15)
+    np.testing.assert_allclose(J[0, :, 1], 0)
+    np.testing.assert_allclose(J[2, :, 0], 0)
+    np.testing.assert_allclose(J[1], 0)
+
+
+def test_swimmer3d_decouples_at_straight_shape():
+    """Straight: yaw strokes move only in the x-y plane about z; pitch strokes only y-z about x."""
+    A = local_connection(swimmer3d(), [np.pi, 0.0])
+    np.testing.assert_allclose(A[[2, 3, 4], 0], 0, atol=1e-14)
+    np.testing.assert_allclose(A[[0, 4, 5], 1], 0, atol=1e-14)
+
+
+def test_jacobians_match_finite_differences_of_poses():
+    chain = swimmer3d()
+    a = np.array([3.6, 0.4])
+    poses = chain.link_poses(a)
+    J = chain.link_jacobians(a)
+    h = 1e-6
+    from geoswim.lie import SE3
+
+    for k in range(2):
+        da = np.zeros(2)
+        da[k] = h
+        dg = (chain.link_poses(a + da) - chain.link_poses(a - da)) / (2 * h)
+        fd = SE3.vee(SE3.inverse(poses) @ dg)
+        np.testing.assert_allclose(J[:, :, k], fd, atol=1e-8)
+
+
+def test_connection_derivative_matches_finite_differences():
+    chain = swimmer3d()
+    a = np.array([[4.0, 0.9], [2.7, -1.2]])
+    D = connection_derivative(chain, a)
+    h = 1e-6
+    for k in range(2):
+        da = np.zeros(2)
+        da[k] = h
+        fd = (local_connection(chain, a + da) - local_connection(chain, a - da)) / (2 * h)
+        np.testing.assert_allclose(D[..., k], fd, atol=1e-8)
+
+
+def test_bad_shapes_are_refused():
+    with pytest.raises(GeoswimError, match="folds links"):
+        purcell().check_shape([np.pi, 0.0])
+    with pytest.raises(GeoswimError, match="folds links"):
+        swimmer3d().check_shape([0.0, 0.0])
+    with pytest.raises(GeoswimError, match="intersect"):
+        # links 1 and 3 of a Purcell swimmer cross when both joints fold most of the way in
+        purcell().check_shape([2.5, 2.5])
+    swimmer3d().check_shape([4.2, 1.1])
+    with pytest.raises(GeoswimError, match="shape variables"):
+        local_connection(purcell(), [0.1, 0.2, 0.3])

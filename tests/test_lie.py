@@ -1,0 +1,97 @@
+"""Group properties of SO(3), SE(2), SE(3): closed forms against expm/logm and identities."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.linalg import expm
+
+from geoswim.lie import SE2, SE3, SO3, bracket, skew, unskew
+
+RNG = np.random.default_rng(1234)
+GROUPS = [SE2, SE3, SO3]
+
+
+def _random_twists(group, n=20, scale=1.0):
+    xi = RNG.normal(size=(n, group.dim)) * scale
+    if group is SO3:
+        w = xi
+    elif group is SE3:
+        w = xi[:, 3:]
+    else:
+        w = xi[:, 2:]
+    # keep rotation angles below pi so that log is the inverse of exp
+    norm = np.linalg.norm(w, axis=-1, keepdims=True)
+    w *= np.minimum(1.0, 3.0 / np.maximum(norm, 1e-300))
+    return xi
+
+
+@pytest.mark.parametrize("group", GROUPS)
+def test_exp_matches_matrix_exponential(group):
+    xi = _random_twists(group)
+    g = group.exp(xi)
+    for k in range(len(xi)):
+        np.testing.assert_allclose(g[k], expm(group.hat(xi[k])), atol=1e-12)
+
+
+@pytest.mark.parametrize("group", GROUPS)
+@pytest.mark.parametrize("scale", [1e-9, 1e-4, 1.0])
+def test_exp_log_round_trip(group, scale):
+    xi = _random_twists(group, scale=scale)
+    np.testing.assert_allclose(group.log(group.exp(xi)), xi, atol=1e-12 * max(scale, 1))
+
+
+def test_so3_log_near_pi():
+    axis = np.array([1.0, -2.0, 0.5]) / np.linalg.norm([1.0, -2.0, 0.5])
+    for theta in [np.pi - 1e-7, np.pi - 1e-4, np.pi]:
+        w = SO3.log(SO3.exp(theta * axis))
+        np.testing.assert_allclose(SO3.exp(w), SO3.exp(theta * axis), atol=1e-10)
+        np.testing.assert_allclose(np.linalg.norm(w), theta, atol=1e-9)
+
+
+@pytest.mark.parametrize("group", GROUPS)
+def test_hat_vee_and_adjoint_identities(group):
+    xi = _random_twists(group, 10)
+    eta = _random_twists(group, 10)
+    np.testing.assert_allclose(group.vee(group.hat(xi)), xi, atol=1e-15)
+    g = group.exp(xi)
+    h = group.exp(eta)
+    # Ad_{gh} = Ad_g Ad_h
+    np.testing.assert_allclose(group.Ad(g @ h), group.Ad(g) @ group.Ad(h), atol=1e-12)
+    # hat(Ad_g eta) = g hat(eta) g^-1
+    lhs = group.hat(np.einsum("...ij,...j->...i", group.Ad(g), eta))
+    rhs = g @ group.hat(eta) @ group.inverse(g)
+    np.testing.assert_allclose(lhs, rhs, atol=1e-12)
+    # hat(ad_xi eta) = [hat xi, hat eta]
+    lhs = group.hat(np.einsum("...ij,...j->...i", group.ad(xi), eta))
+    np.testing.assert_allclose(lhs, bracket(group.hat(xi), group.hat(eta)), atol=1e-12)
+    # inverse and compose
+    np.testing.assert_allclose(group.compose(g, group.inverse(g)), group.identity((10,)),
+                               atol=1e-12)
+
+
+def test_se2_closed_form_pure_translation_and_rotation():
+    g = SE2.exp([1.0, 2.0, 0.0])
+    np.testing.assert_allclose(g, [[1, 0, 1], [0, 1, 2], [0, 0, 1]], atol=1e-15)
+    # rotating at w while moving forward at v traces a circle of radius v/w
+    v, w = 1.0, np.pi / 2
+    g = SE2.exp([v, 0.0, w])
+    np.testing.assert_allclose(SE2.to_xytheta(g), [v / w, v / w, w], atol=1e-14)
+
+
+def test_skew_unskew():
+    w = RNG.normal(size=(5, 3))
+    v = RNG.normal(size=(5, 3))
+    np.testing.assert_allclose(np.einsum("...ij,...j->...i", skew(w), v), np.cross(w, v))
+    np.testing.assert_allclose(unskew(skew(w)), w)
+
+
+def test_se3_from_planar_embedding_matches_se2():
+    """SE(2) is the subgroup of SE(3) of motions in the x-y plane: both exps agree."""
+    xi2 = _random_twists(SE2, 5)
+    xi3 = np.zeros((5, 6))
+    xi3[:, [0, 1, 5]] = xi2
+    g2 = SE2.exp(xi2)
+    g3 = SE3.exp(xi3)
+    np.testing.assert_allclose(g3[:, :2, :2], g2[:, :2, :2], atol=1e-14)
+    np.testing.assert_allclose(g3[:, :2, 3], g2[:, :2, 2], atol=1e-14)

@@ -1,0 +1,97 @@
+"""Reconstruction on SE(2)/SE(3): scallop theorem, Stokes, rate independence, order 4."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from geoswim.bodies import purcell, swimmer3d
+from geoswim.connection import connection_derivative, local_connection
+from geoswim.errors import GeoswimError
+from geoswim.gaits import FourierGait, circle, get_gait
+from geoswim.lie import SE2, SE3
+from geoswim.simulate import simulate
+
+
+@pytest.mark.parametrize("chain", [purcell(), swimmer3d()], ids=["purcell", "swimmer3d"])
+def test_scallop_theorem_reciprocal_gait_gives_no_net_motion(chain):
+    """A gait that retraces a curve in shape space (here a line segment driven by a
+    non-symmetric periodic signal) returns the swimmer to where it started."""
+    off = chain.offsets + 0.3
+    gait = FourierGait(off, np.array([[0.5, 0.2], [0.25, 0.1]]),
+                       np.array([[0.3, -0.1], [0.15, -0.05]]), 1.0, "reciprocal")
+    traj = simulate(chain, gait, cycles=3, steps_per_cycle=400)
+    net = traj.g[0].copy()
+    np.testing.assert_allclose(traj.g[-1], net, atol=1e-9)
+    mid = traj.g[len(traj.t) // 6]  # it does move during the cycle
+    assert np.abs(mid - net).max() > 1e-2
+
+
+def test_rate_independence():
+    chain = swimmer3d()
+    g1 = simulate(chain, get_gait("translation"), cycles=2).g[-1]
+    g3 = simulate(chain, get_gait("translation").with_period(3.7), cycles=2).g[-1]
+    np.testing.assert_allclose(g1, g3, atol=1e-12)
+
+
+def test_poses_stay_on_the_group():
+    traj = simulate(swimmer3d(), get_gait("translation"), cycles=20, steps_per_cycle=50)
+    R = traj.rotations
+    np.testing.assert_allclose(R @ np.swapaxes(R, 1, 2), np.broadcast_to(np.eye(3), R.shape),
+                               atol=1e-12)
+    np.testing.assert_allclose(np.linalg.det(R), 1.0, atol=1e-12)
+
+
+def test_magnus_is_fourth_order():
+    chain = swimmer3d()
+    gait = get_gait("translation")
+    ref = simulate(chain, gait, cycles=1, steps_per_cycle=1024).g[-1]
+    errs = [np.abs(simulate(chain, gait, cycles=1, steps_per_cycle=n).g[-1] - ref).max()
+            for n in (8, 16, 32)]
+    orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
+    assert np.all(orders > 3.7), orders
+
+
+def _disk_integral(chain, center, radius, n_r=24, n_t=48):
+    """Integrals over a disk in shape space of curl A and of the bracket [A1, A2]."""
+    xr, wr = np.polynomial.legendre.leggauss(n_r)
+    r = radius * (xr + 1) / 2
+    wr = wr * radius / 2
+    t = np.linspace(0, 2 * np.pi, n_t, endpoint=False)
+    R, Tt = np.meshgrid(r, t, indexing="ij")
+    a = np.stack([center[0] + R * np.cos(Tt), center[1] + R * np.sin(Tt)], -1)
+    A = local_connection(chain, a)
+    dA = connection_derivative(chain, a)
+    curl = dA[..., :, 1, 0] - dA[..., :, 0, 1]  # dA_2/da_1 - dA_1/da_2
+    group = SE2 if chain.planar else SE3
+    br = group.vee(group.hat(A[..., 0]) @ group.hat(A[..., 1])
+                   - group.hat(A[..., 1]) @ group.hat(A[..., 0]))
+    w = (wr * r)[:, None] * (2 * np.pi / n_t)
+    return np.einsum("ij,ijk->k", w, curl), np.einsum("ij,ijk->k", w, br)
+
+
+@pytest.mark.parametrize("chain", [purcell(), swimmer3d()], ids=["purcell", "swimmer3d"])
+def test_stokes_small_gaits(chain):
+    """Raw odometry equals -(area integral of curl A) exactly (Stokes); the net group motion
+    log g(T) approaches -(integral of curl A - [A1, A2]) with an error shrinking like amp^3."""
+    center = chain.offsets + np.array([0.6, -0.4])
+    errs = []
+    for eps in (0.2, 0.1, 0.05):
+        traj = simulate(chain, circle(center, eps), cycles=1, steps_per_cycle=200)
+        curl, br = _disk_integral(chain, center, eps)
+        np.testing.assert_allclose(traj.odometry[-1], -curl, atol=1e-10)
+        group = SE2 if chain.planar else SE3
+        errs.append(np.abs(group.log(traj.g[-1]) - (-(curl - br))).max())
+    ratios = np.array(errs[:-1]) / np.array(errs[1:])
+    assert np.all(ratios > 7.0), ratios  # halving the amplitude cuts the error >= 2^3
+
+
+def test_input_validation():
+    with pytest.raises(GeoswimError, match="shape variables"):
+        simulate(purcell(), FourierGait(np.zeros(3), np.zeros((3, 1)), np.zeros((3, 1))))
+    with pytest.raises(GeoswimError, match="folds"):
+        simulate(purcell(), get_gait("translation"))
+    with pytest.raises(GeoswimError, match="cycles"):
+        simulate(purcell(), circle((0, 0), 0.5), cycles=0)
+    with pytest.raises(GeoswimError, match="rotation"):
+        simulate(purcell(), circle((0, 0), 0.5), g0=np.diag([2.0, 1.0, 1.0]))
