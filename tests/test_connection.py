@@ -106,3 +106,18 @@ def test_bad_shapes_are_refused():
     swimmer3d().check_shape([4.2, 1.1])
     with pytest.raises(GeoswimError, match="shape variables"):
         local_connection(purcell(), [0.1, 0.2, 0.3])
+
+
+def test_thesis_adjoints_M1_M2_corrected():
+    """Eq. 2.5/2.7 with the corrections of docs/corrections.md: M1 and M2 (with alpha_2 in its
+    (2,3) entry) are the adjoints Ad_{g_{2i}^-1} of the chain's link placements."""
+    from geoswim.lie import SE3
+
+    a1, a2 = 0.7, -0.4
+    c1, s1, c2, s2 = np.cos(a1), np.sin(a1), np.cos(a2), np.sin(a2)
+    M1 = np.array([[c1, -s1, 0.5 * s1], [s1, c1, -0.5 * (1 + c1)], [0, 0, 1]])
+    M2 = np.array([[c2, s2, 0.5 * s2], [-s2, c2, 0.5 * (1 + c2)], [0, 0, 1]])
+    poses = purcell().link_poses([a1, a2])
+    idx = np.ix_([0, 1, 5], [0, 1, 5])
+    np.testing.assert_allclose(SE3.Ad(SE3.inverse(poses[0]))[idx], M1, atol=1e-14)
+    np.testing.assert_allclose(SE3.Ad(SE3.inverse(poses[2]))[idx], M2, atol=1e-14)
