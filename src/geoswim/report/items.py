@@ -1,15 +1,24 @@
-"""The report's items (each registers itself with :func:`geoswim.report.item`)."""
+"""The report's items.
+
+Every module ``items_*.py`` in this package registers its items with
+:func:`geoswim.report.item`; thesis items that no module registers stay listed in
+:data:`MISSING` with the reason.
+"""
 
 from __future__ import annotations
 
-from . import items_ch3 as _items_ch3  # noqa: F401
-from .core import MISSING
+import importlib
+import pkgutil
 
-# Thesis items not reproduced yet (removed from this list as their items register).
-for _name, _title in [
+from .core import ITEMS, MISSING
+
+__all__ = ["ITEMS", "MISSING"]
+
+_THESIS_ITEMS = [
     ("fig3.2", "Fig. 3.2: minimum singular value of the controllability Lie algebra"),
     ("fig3.3", "Fig. 3.3: connection curvature functions of the 3D swimmer"),
     ("fig3.4", "Fig. 3.4: translation gait over the curvature functions"),
+    ("fig3.5", "Fig. 3.5: 200 cycles of the translation gait (Eq. 3.19-3.20)"),
     ("fig3.6-3.8", "Figs. 3.6-3.8: rotation gaits"),
     ("fig3.9", "Fig. 3.9: translation from the averaged-body-frame initial attitude"),
     ("fig3.12", "Fig. 3.12: simulated side of the robot comparison"),
@@ -24,5 +33,13 @@ for _name, _title in [
     ("fig4.8", "Fig. 4.8: curl J of the two-link swimmer with the limit cycle"),
     ("fig4.9", "Fig. 4.9: inverse-designed field input"),
     ("fig4.13", "Fig. 4.13: single-link turning time against magnetisation"),
-]:
-    MISSING.setdefault(_name, (_title, "capability not built yet"))
+]
+
+_package = importlib.import_module(__package__)
+for _info in sorted(pkgutil.iter_modules(_package.__path__), key=lambda m: m.name):
+    if _info.name.startswith("items_"):
+        importlib.import_module(f"{__package__}.{_info.name}")
+
+for _name, _title in _THESIS_ITEMS:
+    if _name not in ITEMS:
+        MISSING.setdefault(_name, (_title, "capability not built yet"))

@@ -1,4 +1,4 @@
-"""Chapter 3 items: the internally actuated 3D swimmer."""
+"""Report items of the core library: the 3D swimmer's translation gait (Fig. 3.5)."""
 
 from __future__ import annotations
 
