@@ -32,7 +32,7 @@ magnetic_app = typer.Typer(
 app.add_typer(magnetic_app, name="magnetic")
 
 _PLUGINS = ("_core", "_geometry", "_planning", "_magnetic", "_design", "_bench", "_sweep",
-            "_report")
+            "_report", "_animate", "_lab")
 
 for _name in _PLUGINS:
     try:
