@@ -1,0 +1,32 @@
+"""The software side of the thesis's experiments (Sec. 3.5, 4.6).
+
+* :mod:`~geoswim.lab.coils`: Helmholtz coil pairs (magpylib current loops), their calibration
+  (field per ampere), currents for a desired field, uniformity over the workspace, and the
+  real, slightly non-uniform field the swimmer feels as a field object for the magnetic model.
+* :mod:`~geoswim.lab.magnetiser`: the two-magnet magnetiser (Fig. 4.11-4.12): field against
+  height, calibration from measurements, and placement heights for wanted magnetisation ratios.
+* :mod:`~geoswim.lab.tracking`: hand-tracked video data (Tracker CSV exports), resampling and
+  rigid alignment of simulated trajectories onto tracked ones (Fig. 3.12).
+* :mod:`~geoswim.lab.servo`: export of gaits as servo programmes for the 3D swimmer robot.
+"""
+
+from __future__ import annotations
+
+from .coils import CoilField, CoilSystem, HelmholtzPair
+from .magnetiser import Magnetiser, MagnetiserCalibration
+from .servo import ServoProgram, servo_program
+from .tracking import Alignment, TrackedTrajectory, align, load_tracker_csv
+
+__all__ = [
+    "Alignment",
+    "CoilField",
+    "CoilSystem",
+    "HelmholtzPair",
+    "Magnetiser",
+    "MagnetiserCalibration",
+    "ServoProgram",
+    "TrackedTrajectory",
+    "align",
+    "load_tracker_csv",
+    "servo_program",
+]
