@@ -658,7 +658,7 @@ def summarize(traj) -> dict:
     length in units of the chain's total length, and the mean speed ``|p_1(T) - p_1(0)| / T``.
     """
     if hasattr(traj, "gait"):
-        return {"kind": "gait", "swimmer": traj.chain.name, "gait": traj.gait.name,
+        return {"kind": "kinematic", "swimmer": traj.chain.name, "gait": traj.gait.name,
                 "duration": float(traj.t[-1] - traj.t[0]), **traj.summary()}
     d = traj.head[-1] - traj.head[0]
     T = float(traj.times[-1] - traj.times[0])
