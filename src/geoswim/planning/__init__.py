@@ -6,6 +6,7 @@ from __future__ import annotations
 
 from .averaged import AveragedFrame, averaged_frame, r_des, rotation_between, screw_direction
 from .library import Execution, PlanStep, PrimitiveLibrary, segment_poses
+from .pointshoot import PointShootResult, follow_waypoints, point_and_shoot, shot_length
 from .primitives import DESIGNED_GAITS, calibrate, default_library, design_rotation_gait
 from .reorient import ReorientResult, attitude_error, plan_rotation, reorient
 
@@ -14,6 +15,7 @@ __all__ = [
     "AveragedFrame",
     "Execution",
     "PlanStep",
+    "PointShootResult",
     "PrimitiveLibrary",
     "ReorientResult",
     "attitude_error",
@@ -21,10 +23,13 @@ __all__ = [
     "calibrate",
     "default_library",
     "design_rotation_gait",
+    "follow_waypoints",
     "plan_rotation",
+    "point_and_shoot",
     "r_des",
     "reorient",
     "rotation_between",
     "screw_direction",
     "segment_poses",
+    "shot_length",
 ]

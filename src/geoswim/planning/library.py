@@ -228,12 +228,11 @@ class PrimitiveLibrary:
             pieces = []
             seg = segment_poses(self.chain, self.home, start, steps=self.segment_steps, g0=g)
             pieces.append((seg, 0.25 * gait.period))
-            tr = simulate(self.chain, gait, cycles=s.cycles,
-                          steps_per_cycle=self.steps_per_cycle, g0=seg[-1])
-            pieces.append((tr.g, s.cycles * gait.period))
+            poses = self._run(gait, s.cycles, seg[-1])
+            pieces.append((poses, s.cycles * gait.period))
             end = gait.alpha(s.cycles * gait.period)
             pieces.append((segment_poses(self.chain, end, self.home,
-                                         steps=self.segment_steps, g0=tr.g[-1]),
+                                         steps=self.segment_steps, g0=poses[-1]),
                            0.25 * gait.period))
             for poses, dur in pieces:
                 n = len(poses) - 1
@@ -244,6 +243,45 @@ class PrimitiveLibrary:
             g = gs[-1][-1]
         return Execution(t=np.concatenate(ts), g=np.concatenate(gs), step=np.concatenate(idx),
                          chain=self.chain, n_steps=len(steps))
+
+    def _run(self, gait: FourierGait, cycles: float, g0: Array) -> Array:
+        """Magnus integration of ``cycles`` periods from ``g0``: the body velocity is periodic,
+        so the step exponentials of one period (those of :func:`simulate`) are computed once
+        and applied cycle after cycle; a fractional remainder is integrated by
+        :func:`simulate` from the pose after the whole cycles, as :meth:`_partial` does."""
+        n = math.floor(cycles + 1e-12)
+        f = cycles - n
+        out = [np.asarray(g0, dtype=float)[None]]
+        if n:
+            one = simulate(self.chain, gait, cycles=1.0, steps_per_cycle=self.steps_per_cycle)
+            steps = np.linalg.solve(one.g[:-1], one.g[1:])  # g_k^-1 g_{k+1} = exp(Omega_k)
+            g = np.empty((n * len(steps) + 1, 4, 4))
+            g[0] = out[0][0]
+            k = 0
+            for _ in range(n):
+                for st in steps:
+                    g[k + 1] = g[k] @ st
+                    k += 1
+            out = [g]
+        if f > 1e-12:
+            tr = simulate(self.chain, gait, cycles=f, steps_per_cycle=self.steps_per_cycle,
+                          g0=out[-1][-1])
+            out.append(tr.g[1:])
+        return np.concatenate(out)
+
+    def angle_table(self, primitive: str, n: int = 16) -> tuple[Array, Array]:
+        """Per-cycle rotation angle at ``n`` scales in ``(0, max_scale]`` and 0 at scale 0
+        (cached): the calibration the reorientation planner inverts."""
+        key = ("table", primitive, n)
+        if key not in self._cache:
+            smax = self.max_scale[self.split(primitive)[0]]
+            s = smax * np.linspace(0.0, 1.0, n + 1)
+            a = np.array([0.0] + [self.rotation_angle(primitive, float(x)) for x in s[1:]])
+            if np.any(np.diff(a) <= 0):
+                raise GeoswimError(f"the per-cycle angle of {primitive!r} is not increasing with "
+                                   "the scale: it cannot serve as a rotation primitive")
+            self._cache[key] = (s, a)
+        return self._cache[key]
 
     def rotation_angle(self, primitive: str, scale: float) -> float:
         """Angle of the per-cycle rotation ``|log R_M|`` [rad]."""

@@ -15,8 +15,8 @@ from attitude ``R`` leaves ``R M``, so errors compose on the right):
 2. *Small errors*: ``log E = sum_i t_i a_i`` over the three primitives' axes (a 3x3 linear
    solve), first order in ``E``.
 3. Each angle ``t`` becomes ``n = ceil(|t| / t_max)`` cycles of the primitive at the amplitude
-   scale ``s`` with per-cycle angle ``|t|/n`` (root of the calibrated ``angle(s)``,
-   Brent's method), reversed for negative ``t``.
+   scale ``s`` with per-cycle angle ``|t|/n`` (root, by Brent's method, of a monotone cubic
+   interpolant of the calibrated ``angle(s)`` on 17 scales), reversed for negative ``t``.
 4. *Closed loop*: the plan is simulated from the current pose, the attitude error measured
    again, and steps 1-3 repeated until it is below the tolerance; a cycle budget and an
    iteration limit turn an unreachable request into a :class:`GeoswimError`.
@@ -29,6 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+from scipy.interpolate import PchipInterpolator
 from scipy.optimize import brentq
 from scipy.spatial.transform import Rotation
 
@@ -56,21 +57,17 @@ def _axis(library: PrimitiveLibrary, name: str) -> Array:
 
 
 def _angle_steps(library: PrimitiveLibrary, name: str, theta: float) -> list[PlanStep]:
-    """Whole cycles of ``name`` (scaled) turning by ``theta`` about its axis."""
+    """Whole cycles of ``name`` (scaled) turning by ``theta`` about its axis; the scale is
+    read off the calibrated monotone interpolant of the per-cycle angle against scale."""
     if abs(theta) < 1e-10:
         return []
-    smax = library.max_scale[name]
-    tmax = library.rotation_angle(name, smax)
-    n = max(1, math.ceil(abs(theta) / tmax - 1e-9))
+    scales, angles = library.angle_table(name)
+    n = max(1, math.ceil(abs(theta) / angles[-1] - 1e-9))
     per = abs(theta) / n
-    lo = 1e-3 * smax
-    if per <= library.rotation_angle(name, lo):
-        s = lo
-    elif per >= tmax:
-        s = smax
-    else:
-        s = brentq(lambda x: library.rotation_angle(name, x) - per, lo, smax, xtol=1e-10)
-    a = SO3.log(library.cycle_motion(name, s)[:3, :3]) @ _axis(library, name)
+    interp = PchipInterpolator(scales, angles)
+    s = scales[-1] if per >= angles[-1] else brentq(lambda x: float(interp(x)) - per, 0.0,
+                                                    scales[-1], xtol=1e-10)
+    a = SO3.log(library.cycle_motion(name, float(s))[:3, :3]) @ _axis(library, name)
     forward = (a >= 0) == (theta >= 0)
     return [PlanStep(name if forward else name + REVERSED, float(n), float(s))]
 

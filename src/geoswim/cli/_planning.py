@@ -1,0 +1,85 @@
+"""CLI commands of the planning area: ``plan3d`` (point and shoot) and ``reorient``."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import typer
+
+from ..errors import GeoswimError
+from ..lie import SO3
+from ._common import emit_json, finite
+
+__all__ = ["register"]
+
+
+def _positive(name: str, value: float) -> None:
+    finite(name, value)
+    if value <= 0:
+        raise GeoswimError(f"{name} must be positive, got {value}")
+
+
+def register(app: typer.Typer, magnetic_app: typer.Typer) -> None:
+    @app.command("plan3d")
+    def plan3d_cmd(
+        target: tuple[float, float, float] = typer.Option(
+            ..., "--target", help="target position X Y Z [body lengths]"),
+        tolerance: float = typer.Option(0.5, "--tolerance", help="position tolerance [BL]"),
+        plot: Path | None = typer.Option(None, "--plot", help="write the 3D trajectory figure"),
+        json_out: bool = typer.Option(False, "--json", help="print JSON"),
+    ) -> None:
+        """Point-and-shoot the 3D swimmer from the identity to a target position."""
+        from ..planning import default_library, point_and_shoot
+
+        finite("--target", *target)
+        _positive("--tolerance", tolerance)
+        lib = default_library()
+        res = point_and_shoot(lib, np.array(target) * lib.chain.body_length,
+                              tolerance=tolerance)
+        if plot is not None:
+            _save(res.plot(), plot)
+        out = res.as_dict()
+        if json_out:
+            emit_json(out)
+        else:
+            _print_plan(out["plan"])
+            print(f"final position [BL]: {np.round(out['final_position'], 4).tolist()}")
+            print(f"final error: {out['final_error_body_lengths']:.4g} BL, "
+                  f"{out['total_cycles']:.6g} cycles")
+
+    @app.command("reorient")
+    def reorient_cmd(
+        target_rotvec: tuple[float, float, float] = typer.Option(
+            ..., "--target-rotvec", help="target attitude as a world rotation vector [rad]"),
+        tolerance: float = typer.Option(1.0, "--tolerance", help="attitude tolerance [deg]"),
+        json_out: bool = typer.Option(False, "--json", help="print JSON"),
+    ) -> None:
+        """Reorient the 3D swimmer in place from the identity to a target attitude."""
+        from ..planning import default_library, reorient
+
+        finite("--target-rotvec", *target_rotvec)
+        _positive("--tolerance", tolerance)
+        res = reorient(default_library(), SO3.exp(np.array(target_rotvec)),
+                       tolerance_deg=tolerance)
+        out = res.as_dict()
+        if json_out:
+            emit_json(out)
+        else:
+            _print_plan(out["plan"])
+            print(f"final attitude error: {out['final_attitude_error_deg']:.4g} deg")
+
+
+def _print_plan(plan: list[dict]) -> None:
+    for s in plan:
+        print(f"{s['primitive']:<28s} cycles {s['cycles']:<12.6g} scale {s['scale']:.4f}")
+
+
+def _save(ax, path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    ax.figure.savefig(path, dpi=120, bbox_inches="tight")
+    plt.close(ax.figure)
