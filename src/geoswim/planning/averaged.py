@@ -11,7 +11,8 @@ first the direction of largest spread.  Two forms:
 * ``centred=True``: ``P`` holds ``p_i - mean(p)``, principal component analysis proper.
 
 Singular vectors have no sign, so ``v_1`` is oriented along the net displacement
-``p_M - p_0``, and ``v_3`` flipped if needed so that ``V`` is a proper rotation.
+``p_M - p_0``, ``v_2`` towards the sample farthest from the start along it, and
+``v_3 = v_1 x v_2`` (a proper rotation); all three rules commute with rotations.
 
 Pointing: starting at attitude ``R_0`` instead of the identity, every position (relative to the
 start) is rotated by ``R_0`` (left invariance of the reconstruction), so the averaged frame of
@@ -74,9 +75,10 @@ def averaged_frame(positions: ArrayLike, *, centred: bool = False) -> AveragedFr
         raise GeoswimError("the run has no net displacement: the sign of v_1 is undefined")
     if V[:, 0] @ net < 0:
         V[:, 0] *= -1
+    proj = (p - p[0]) @ V[:, 1]
+    if proj[np.argmax(np.abs(proj))] < 0:
         V[:, 1] *= -1
-    if np.linalg.det(V) < 0:
-        V[:, 2] *= -1
+    V[:, 2] = np.cross(V[:, 0], V[:, 1])
     return AveragedFrame(V=V, S=S, centred=centred)
 
 
