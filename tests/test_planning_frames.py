@@ -82,7 +82,8 @@ def test_long_run_averaged_direction_tends_to_the_screw_axis(lib):
             G.append(G[-1] @ M)
         p = np.array([g[:3, 3] for g in G])
         ang.append(np.arccos(np.clip(averaged_frame(p, centred=True).direction @ u, -1, 1)))
-    assert ang[1] < ang[0] / 3 and ang[1] < 0.03
+    assert ang[1] < ang[0] / 3
+    assert ang[1] < 0.03
 
 
 def test_whole_cycles_compose_exactly_left_invariance(lib):
@@ -93,7 +94,8 @@ def test_whole_cycles_compose_exactly_left_invariance(lib):
     ex = lib.execute(steps, g0)
     np.testing.assert_allclose(lib.predict(steps, g0), ex.final_pose, atol=1e-11)
     # step index bookkeeping
-    assert ex.n_steps == 4 and ex.step[-1] == 3
+    assert ex.n_steps == 4
+    assert ex.step[-1] == 3
 
 
 def test_reversed_loop_gives_the_inverse_motion(lib):

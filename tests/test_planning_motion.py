@@ -159,12 +159,14 @@ def test_cli(capsys, tmp_path):
     code, out, _ = _run(capsys, "reorient", "--target-rotvec", "0.3", "-1", "2", "--json")
     assert code == 0
     d = json.loads(out)
-    assert set(d) == {"plan", "final_attitude_error_deg"} and d["final_attitude_error_deg"] < 1
+    assert set(d) == {"plan", "final_attitude_error_deg"}
+    assert d["final_attitude_error_deg"] < 1
     assert set(d["plan"][0]) == {"primitive", "cycles", "scale"}
     png = tmp_path / "p.png"
     code, out, _ = _run(capsys, "plan3d", "--target", "3", "0", "1", "--plot", str(png),
                         "--json")
-    assert code == 0 and png.stat().st_size > 0
+    assert code == 0
+    assert png.stat().st_size > 0
     d = json.loads(out)
     assert set(d) == {"plan", "final_position", "final_error_body_lengths", "total_cycles"}
     assert np.linalg.norm(np.array(d["final_position"]) - [3, 0, 1]) == pytest.approx(
@@ -176,4 +178,5 @@ def test_cli(capsys, tmp_path):
                  ["reorient", "--target-rotvec", "0", "nan", "0"],
                  ["reorient", "--target-rotvec", "0", "0", "1", "--tolerance", "-1"]):
         code, _, err = _run(capsys, *args)
-        assert code == 2 and err.startswith("geoswim: error:")
+        assert code == 2
+        assert err.startswith("geoswim: error:")

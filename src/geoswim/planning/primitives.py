@@ -14,7 +14,9 @@ about the others and little translation, by maximising
 over the ellipse's centre, radii and tilt (Nelder-Mead), where ``(v, w) = log M`` is the
 per-cycle twist and ``e`` the wanted axis; shapes must keep every joint within
 ``pi - 0.35`` of straight.  :data:`DESIGNED_GAITS` holds the results of
-``design_rotation_gait(swimmer3d(), axis)`` for x and z (rounded to 3 decimals).
+``design_rotation_gait(swimmer3d(), axis, start)`` for x (start (1.02, 0, 0.5, 0.5, 0)) and z
+(start (pi, -2.1, 0.5, 0.5, 0)), rounded to 3 decimals (the centres rounded inwards so that
+the loop keeps the joint margin).
 """
 
 from __future__ import annotations
@@ -49,9 +51,9 @@ JOINT_MARGIN = 0.35
 
 #: Ellipses found by :func:`design_rotation_gait` for pure rotation about body x and z.
 DESIGNED_GAITS: dict[str, FourierGait] = {
-    "rotate-x-ellipse": ellipse((0.766, -0.010), (0.416, 1.038), angle=0.015,
+    "rotate-x-ellipse": ellipse((0.767, -0.010), (0.416, 1.038), angle=0.015,
                                 name="rotate-x-ellipse"),
-    "rotate-z-ellipse": ellipse((3.053, -2.176), (0.546, 0.616), angle=0.0,
+    "rotate-z-ellipse": ellipse((3.053, -2.175), (0.546, 0.616), angle=0.0,
                                 name="rotate-z-ellipse"),
 }
 
