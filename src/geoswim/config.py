@@ -79,8 +79,8 @@ def _listify(v: Any) -> Any:
 
 Positive = Annotated[float, Field(gt=0)]
 NonNegative = Annotated[float, Field(ge=0)]
-Vec2 = tuple[float, float]
-Vec3 = tuple[float, float, float]
+Vec2 = Annotated[list[float], Field(min_length=2, max_length=2)]
+Vec3 = Annotated[list[float], Field(min_length=3, max_length=3)]
 PerLink = Annotated[list[float], BeforeValidator(_listify)]
 PerLinkPositive = Annotated[list[Positive], BeforeValidator(_listify)]
 PerLinkNonNegative = Annotated[list[NonNegative], BeforeValidator(_listify)]
@@ -92,7 +92,7 @@ class JointSpec(_Strict):
     """A revolute joint: ``axis`` in the frame of the link before it, ``offset`` [rad] the
     shape value at which the two links are aligned."""
 
-    axis: Vec3 = (0.0, 0.0, 1.0)
+    axis: Vec3 = Field(default_factory=lambda: [0.0, 0.0, 1.0])
     offset: float = 0.0
 
 
@@ -152,18 +152,18 @@ class SinusoidField(_Strict):
     type: Literal["sinusoid"]
     amplitude: Vec2
     frequency: NonNegative
-    phase: Vec2 = (0.0, 0.0)
-    offset: Vec2 = (0.0, 0.0)
+    phase: Vec2 = Field(default_factory=lambda: [0.0, 0.0])
+    offset: Vec2 = Field(default_factory=lambda: [0.0, 0.0])
 
 
 class HarmonicField(_Strict):
     """``u = R(rotation + rotation_rate t) [offset + amplitude * sin(2 pi f t + phase)]``."""
 
     type: Literal["harmonic"]
-    offset: Vec2 = (0.0, 0.0)
-    amplitude: Vec2 = (0.0, 0.0)
+    offset: Vec2 = Field(default_factory=lambda: [0.0, 0.0])
+    amplitude: Vec2 = Field(default_factory=lambda: [0.0, 0.0])
     frequency: NonNegative = 0.0
-    phase: Vec2 = (0.0, 0.0)
+    phase: Vec2 = Field(default_factory=lambda: [0.0, 0.0])
     rotation: float = 0.0
     rotation_rate: float = 0.0
 
@@ -228,7 +228,7 @@ class RunSpec(_Strict):
     duration: Positive | None = None
     samples: int = Field(default=401, ge=2)
     q0: list[float] | None = None
-    method: Literal["DP5", "DP8", "scipy-RK45", "scipy-DOP853"] = "DP8"
+    method: Literal["DP5", "DP8", "scipy-RK45", "scipy-DOP853"] = "DP5"
     rtol: Positive = 1e-8
     atol: Positive = 1e-10
 
@@ -278,7 +278,7 @@ def _allowed_keys(root: Any, loc: tuple) -> list[str]:
 
 
 def _describe(err: ValidationError, source: str, prefix: tuple, root: Any) -> str:
-    """One line per problem (at most three): ``FILE: field 'PATH' = VALUE: PROBLEM``."""
+    """Up to three problems, ``FILE: field 'PATH' = VALUE: PROBLEM``, joined by ``; ``."""
     lines = []
     for e in err.errors()[:3]:
         loc = (*prefix, *e["loc"])
@@ -301,7 +301,7 @@ def _describe(err: ValidationError, source: str, prefix: tuple, root: Any) -> st
             if e["type"] == "finite_number":
                 msg = "must be a finite number"
             lines.append(f"{source}: field '{path}' = {_short(e['input'])}: {msg}")
-    return "\n".join(lines)
+    return "; ".join(lines)
 
 
 def _fail(source: str, path: str, value: Any, problem: str) -> GeoswimError:
@@ -481,7 +481,7 @@ class RunConfig:
     duration: float | None = None
     samples: int = 401
     q0: tuple[float, ...] | None = None
-    method: str = "DP8"
+    method: str = "DP5"
     rtol: float = 1e-8
     atol: float = 1e-10
 
