@@ -1,0 +1,171 @@
+"""Report items of the planning area: rotation gaits (Figs. 3.6-3.8), translation from the
+averaged-body-frame attitude (Fig. 3.9) and the simulated side of the robot comparison
+(Fig. 3.12)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from ..bodies import swimmer3d
+from ..gaits import get_gait
+from ..lie import SE3
+from ..planning import averaged_frame, calibrate, default_library, r_des
+from ..simulate import simulate
+from .core import ItemResult, item
+
+
+def _plt():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+@item("fig3.6-3.8", "Figs. 3.6-3.8: rotation gaits")
+def fig3_6_8(out: Path, quick: bool) -> ItemResult:
+    plt = _plt()
+    lib = default_library(steps_per_cycle=16 if quick else 40)
+    names = ["rotate-x", "rotate-y", "rotate-z", "rotate-x-ellipse", "rotate-z-ellipse"]
+    ds = calibrate(lib, scales=(1.0,) if quick else (0.25, 0.5, 0.75, 1.0), names=names)
+    ds.twist.to_dataframe().unstack("component")["twist"].join(
+        ds[["angle", "purity", "translation"]].to_dataframe()).to_csv(
+        out / "rotation_calibration.csv")
+    cycles = 10
+    fig, axes = plt.subplots(2, len(names), figsize=(3.2 * len(names), 6))
+    for k, n in enumerate(names):
+        a = lib.gaits[n].sample(200)
+        axes[0, k].plot(a[:, 0], a[:, 1])
+        axes[0, k].plot(*lib.home, "k+")
+        axes[0, k].set_title(n, fontsize=9)
+        axes[0, k].set_xlabel("alpha_1")
+        axes[0, k].set_ylabel("alpha_2")
+        G = [np.eye(4)]
+        M = lib.cycle_motion(n)
+        for _ in range(cycles):
+            G.append(G[-1] @ M)
+        w = np.array([SE3.log(g)[3:] for g in G])  # body-frame rotation vector after n cycles
+        for j, lab in enumerate("xyz"):
+            axes[1, k].plot(np.arange(cycles + 1), w[:, j], "o-", ms=3, label=f"theta_{lab}")
+        axes[1, k].set_xlabel("cycles")
+        axes[1, k].set_ylabel("rotation vector [rad]")
+        axes[1, k].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out / "fig3_6-3_8.png", dpi=100)
+    plt.close(fig)
+    one = ds.sel(scale=1.0)
+    rows = {n: {"per_cycle_twist": one.twist.sel(primitive=n).values.round(5).tolist(),
+                "angle_rad": float(one.angle.sel(primitive=n)),
+                "purity": float(one.purity.sel(primitive=n))} for n in names}
+    txt = "; ".join(f"{n}: {r['angle_rad']:.3g} rad/cycle (purity {r['purity']:.3f})"
+                    for n, r in rows.items())
+    return ItemResult(
+        thesis=("each rotation gait (Eq. 3.23-3.25) is decoupled from the others and turns the "
+                "swimmer about one body axis; executed in sequence they reach any orientation"),
+        geoswim=f"per home-based cycle at scale 1 (RFT drag): {txt}",
+        difference=("rotate-y (Eq. 3.24) is a fast, pure roll; the figure-eights rotate-x "
+                    "(Eq. 3.23) and rotate-z (Eq. 3.25) turn by under 1e-3 rad per cycle with "
+                    "comparable leakage and translation, so they are not usable primitives. "
+                    "Designed ellipses give 0.065-0.082 rad/cycle about x and z with purity "
+                    "> 0.99."),
+        explanation=("a figure-eight's lobes enclose opposite signed areas; the lateral "
+                     "rotation curvatures near the straight shape are nearly odd across them, "
+                     "so their contributions cancel. The ellipses (Eq. P.1, docs/planning.md) "
+                     "sit where the x or z curvature is large and one-signed."),
+        files=["fig3_6-3_8.png", "rotation_calibration.csv"],
+        data=rows,
+    )
+
+
+@item("fig3.9", "Fig. 3.9: translation from the averaged-body-frame initial attitude")
+def fig3_9(out: Path, quick: bool) -> ItemResult:
+    plt = _plt()
+    chain = swimmer3d()
+    gait = get_gait("translation")
+    steps = 40 if quick else 100
+    base = simulate(chain, gait, cycles=100, steps_per_cycle=steps)  # Sec. 3.4.3: N = 100
+    fig = plt.figure(figsize=(11, 5))
+    data = {}
+    for k, centred in enumerate((False, True), 1):
+        frame = averaged_frame(base.positions, centred=centred)
+        R = r_des(frame.V)
+        tr = simulate(chain, gait, cycles=200, steps_per_cycle=steps,
+                      g0=SE3.from_rp(R, np.zeros(3)))
+        d = tr.direction
+        ang = float(np.degrees(np.arccos(np.clip(d[0], -1, 1))))
+        v1 = averaged_frame(tr.positions, centred=centred).direction
+        data["centred" if centred else "literal"] = {
+            "v1": frame.direction, "net_direction_200": d, "angle_to_XW_deg": ang,
+            "svd_direction_200_angle_to_XW_deg": float(np.degrees(np.arccos(
+                np.clip(v1[0], -1, 1)))),
+            "displacement_BL": tr.displacement_body_lengths}
+        ax = fig.add_subplot(1, 2, k, projection="3d")
+        tr.plot(ax=ax)
+        ax.set_title(f"{'centred' if centred else 'literal'} SVD: net motion {ang:.1f} deg "
+                     "from X_W", fontsize=9)
+    fig.savefig(out / "fig3_9.png", dpi=100, bbox_inches="tight")
+    plt.close(fig)
+    lit, cen = data["literal"], data["centred"]
+    return ItemResult(
+        thesis="with R_des = V^-1 the 200-cycle translation runs predominantly along X_W",
+        geoswim=(f"literal SVD: net displacement {lit['displacement_BL']:.2f} BL at "
+                 f"{lit['angle_to_XW_deg']:.1f} deg from X_W (SVD direction of the new run "
+                 f"{lit['svd_direction_200_angle_to_XW_deg']:.1f} deg); centred SVD: "
+                 f"{cen['angle_to_XW_deg']:.1f} deg ({cen['svd_direction_200_angle_to_XW_deg']:.1f}"
+                 " deg)"),
+        difference=("the average motion does point along X_W, but the end point of a finite "
+                    "run deviates by the helix's radius (about 1 BL for a 3 BL run with RFT)"),
+        explanation=("the run is a helix about the per-cycle screw axis; V's first column "
+                     "estimates that axis from 100 cycles (under two helix turns). The planner "
+                     "aims the chord of the exact run instead (docs/planning.md)."),
+        files=["fig3_9.png"],
+        data=data,
+    )
+
+
+@item("fig3.12", "Fig. 3.12: simulated side of the robot comparison")
+def fig3_12(out: Path, quick: bool) -> ItemResult:
+    plt = _plt()
+    L = 0.07
+    steps = 30 if quick else 100
+    gait = get_gait("translation")
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.5))
+    data = {}
+    for ax, drag in zip(axes, ("rft", "thesis"), strict=True):
+        chain = swimmer3d(link_length=L, drag=drag)
+        base = simulate(chain, gait, cycles=100, steps_per_cycle=steps)
+        R = r_des(averaged_frame(base.positions).V, (0.0, 1.0, 0.0))  # along the tank, Y_W
+        tr = simulate(chain, gait, cycles=236, steps_per_cycle=steps,
+                      g0=SE3.from_rp(R, np.zeros(3)))
+        p = tr.positions * 100
+        ax.plot(p[:, 1], p[:, 2], lw=0.8)
+        ax.set_xlabel("Y_W [cm]")
+        ax.set_ylabel("Z_W [cm]")
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.set_title(f"side view, drag = {drag}, T = 236 s", fontsize=9)
+        ext = np.ptp(p, axis=0)
+        data[drag] = {"extent_cm_xyz": ext, "displacement_cm": float(np.linalg.norm(p[-1]))}
+    fig.tight_layout()
+    fig.savefig(out / "fig3_12.png", dpi=100)
+    plt.close(fig)
+    r, t = data["rft"], data["thesis"]
+    return ItemResult(
+        thesis=("robot (7 cm links, corn syrup, 236 s): about 65 cm along Y_W, 10 cm in Z_W, "
+                "15 cm in X_W; qualitatively similar to the simulated helix, without full "
+                "circles"),
+        geoswim=(f"simulated, 7 cm links, 236 cycles of Eq. 3.19-3.20 aimed along Y_W: RFT "
+                 f"drag {r['displacement_cm']:.1f} cm (extent x/y/z "
+                 f"{np.round(r['extent_cm_xyz'], 1).tolist()} cm); thesis K "
+                 f"{t['displacement_cm']:.1f} cm (extent {np.round(t['extent_cm_xyz'], 1).tolist()}"
+                 " cm)"),
+        difference="only the simulated side is shown: the robot's tracked trajectory is not "
+                   "available",
+        explanation=("the thesis's hand-tracked robot data (Tracker) were not published; the "
+                     "comparison with the robot cannot be redone. Buoyancy and non-slender "
+                     "links, which the thesis blames for the differences, are not modelled."),
+        files=["fig3_12.png"],
+        data=data,
+    )
