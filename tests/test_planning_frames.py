@@ -9,7 +9,7 @@ from scipy.spatial.transform import Rotation
 
 from geoswim.errors import GeoswimError
 from geoswim.gaits import get_gait
-from geoswim.lie import SE3, SO3
+from geoswim.lie import SE3
 from geoswim.planning import (
     PlanStep,
     averaged_frame,
@@ -134,4 +134,3 @@ def test_bad_inputs(lib, run_identity):
         averaged_frame(np.full((5, 3), np.nan))
     with pytest.raises(GeoswimError, match="direction"):
         r_des(np.eye(3), (0.0, 0.0, 0.0))
-    assert SO3 is not None
