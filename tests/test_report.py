@@ -1,0 +1,92 @@
+"""End to end: ``geoswim reproduce --quick`` writes an index.html in which every thesis item is
+either produced (its files exist, its images open) or listed as missing, consistent with
+summary.json."""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from PIL import Image
+
+from geoswim.report.items import _THESIS_ITEMS
+
+#: The issue's budget for ``--quick`` is 1 minute on 2 cores; the test allows twice that for
+#: a shared CI machine and fails beyond it.
+QUICK_BUDGET_S = 120.0
+
+
+@pytest.fixture(scope="module")
+def report(tmp_path_factory):
+    out = tmp_path_factory.mktemp("report")
+    script = Path(sys.executable).with_name("geoswim")
+    cmd = ([str(script)] if script.exists()
+           else [sys.executable, "-c", "from geoswim.cli import main; main()"])
+    t0 = time.perf_counter()
+    res = subprocess.run([*cmd, "reproduce", "--quick", "--out", str(out)], capture_output=True,
+                         text=True, timeout=600, check=False,
+                         env={**os.environ, "MPLBACKEND": "Agg"})
+    wall = time.perf_counter() - t0
+    assert res.returncode == 0, res.stderr[-3000:]
+    summary = json.loads((out / "summary.json").read_text())
+    html = (out / "index.html").read_text()
+    return out, summary, html, res.stdout, wall
+
+
+def test_every_thesis_item_is_produced_or_missing(report):
+    _, summary, _, stdout, _ = report
+    produced, missing = set(summary["items"]), set(summary["missing"])
+    assert not produced & missing
+    for name, title in _THESIS_ITEMS:
+        assert name in produced | missing, f"{name} neither produced nor listed missing"
+        if name in missing:
+            assert summary["missing"][name]["title"] == title
+            assert summary["missing"][name]["reason"].strip()
+    assert summary["quick"] is True
+    assert f"{len(produced)} items, {len(missing)} missing" in stdout
+
+
+def test_produced_items_have_their_files(report):
+    out, summary, _, _, _ = report
+    for name, r in summary["items"].items():
+        assert r["thesis"].strip(), name
+        assert r["geoswim"].strip(), name
+        assert r["seconds"] >= 0
+        for f in r["files"]:
+            path = out / f
+            assert path.is_file(), f"{name}: {f} not written"
+            assert path.stat().st_size > 0, f"{name}: {f} is empty"
+            if path.suffix == ".png":
+                with Image.open(path) as im:
+                    im.verify()
+                with Image.open(path) as im:
+                    assert min(im.size) > 50
+
+
+def test_html_lists_every_item(report):
+    _, summary, html, _, _ = report
+    assert html.startswith("<!doctype html>")
+    for name, r in summary["items"].items():
+        assert f"id='{name}'" in html
+        for f in r["files"]:
+            if f.endswith(".png"):
+                assert f'src="{f}"' in html
+    for name in summary["missing"]:
+        row = re.search(rf"<tr id='{re.escape(name)}' class='missing'>.*?</tr>", html)
+        assert row is not None, name
+        assert "missing:" in row.group(0)
+
+
+def test_quick_run_within_budget(report):
+    _, summary, _, _, wall = report
+    total = sum(r["seconds"] for r in summary["items"].values())
+    assert total <= wall
+    assert wall < QUICK_BUDGET_S, (f"reproduce --quick took {wall:.1f} s; per item: "
+                                   + ", ".join(f"{n} {r['seconds']:.1f}s"
+                                               for n, r in summary["items"].items()))
