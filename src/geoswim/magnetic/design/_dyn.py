@@ -94,12 +94,11 @@ def state_rates(nd: NondimChain, theta: ArrayLike, u: ArrayLike) -> NDArray:
 
 
 def jacobian(fun, theta: ArrayLike) -> NDArray:
-    """Exact ``d fun / d theta`` by complex step: shape ``fun(theta).shape + (N,)``."""
+    """Exact ``d fun / d theta`` by complex step: shape ``fun(theta).shape + (N,)``.
+
+    ``fun`` must be batched over leading axes of ``theta``: all ``N`` steps go in one call.
+    """
     th = np.asarray(theta, dtype=float)
     N = th.shape[-1]
-    cols = []
-    for k in range(N):
-        e = np.zeros(N)
-        e[k] = STEP
-        cols.append(np.imag(fun(th + 1j * e)) / STEP)
-    return np.stack(cols, axis=-1)
+    out = np.imag(fun(th + 1j * STEP * np.eye(N))) / STEP  # (N, ...)
+    return np.moveaxis(out, 0, -1)
