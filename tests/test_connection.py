@@ -121,3 +121,26 @@ def test_thesis_adjoints_M1_M2_corrected():
     idx = np.ix_([0, 1, 5], [0, 1, 5])
     np.testing.assert_allclose(SE3.Ad(SE3.inverse(poses[0]))[idx], M1, atol=1e-14)
     np.testing.assert_allclose(SE3.Ad(SE3.inverse(poses[2]))[idx], M2, atol=1e-14)
+
+
+def test_spatial_chain_in_plane_matches_planar_chain():
+    """A spatial chain whose joints all turn about z is a planar chain: its in-plane connection
+    rows equal the planar chain's and in-plane strokes cause no out-of-plane motion."""
+    from geoswim.bodies import spatial_chain
+
+    lengths = [1.0, 0.7, 1.2, 0.9]
+    sp = spatial_chain(4, lengths, axes=[(0, 0, 1)] * 3)
+    pl = planar_chain(4, lengths)
+    a = RNG.uniform(-1, 1, size=(6, 3))
+    A3 = local_connection(sp, a)
+    np.testing.assert_allclose(A3[:, [0, 1, 5]], local_connection(pl, a), atol=1e-12)
+    np.testing.assert_allclose(A3[:, [2, 3, 4]], 0.0, atol=1e-12)
+
+
+def test_yaw_pitch_snake_connection_is_well_posed():
+    from geoswim.bodies import spatial_chain
+
+    snake = spatial_chain(6, axes="yaw-pitch")
+    A = local_connection(snake, RNG.uniform(-0.8, 0.8, size=(4, 5)))
+    assert A.shape == (4, 6, 5)
+    assert np.all(np.isfinite(A))

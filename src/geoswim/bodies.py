@@ -43,6 +43,7 @@ __all__ = [
     "get_swimmer",
     "planar_chain",
     "purcell",
+    "spatial_chain",
     "swimmer3d",
 ]
 
@@ -333,6 +334,40 @@ def planar_chain(
         drag=_drag(drag, drag_ratio, True, lengths[0]),
         planar=True,
         name=name or f"planar{n_links}",
+    )
+
+
+def spatial_chain(
+    n_links: int, link_length: float | Sequence[float] = 1.0, *,
+    axes: Sequence[Sequence[float]] | str = "yaw-pitch", drag_ratio: float = 2.0,
+    drag: str | DragModel = "rft", reference: int | None = None, name: str | None = None,
+) -> LinkChain:
+    """A spatial chain of ``n_links`` links along body x (straight at alpha = 0).
+
+    ``axes`` gives one joint axis per joint, or ``"yaw-pitch"`` for joints alternating about z
+    and y (a discretised snake that bends in both directions, the thesis's Sec. 3.6 outlook).
+    """
+    if n_links < 2:
+        raise GeoswimError(f"a chain needs at least 2 links, got {n_links}")
+    lengths = (
+        (float(link_length),) * n_links if np.isscalar(link_length) else tuple(link_length)
+    )
+    if len(lengths) != n_links:
+        raise GeoswimError(f"{n_links} links need {n_links} lengths, got {len(lengths)}")
+    if isinstance(axes, str):
+        if axes != "yaw-pitch":
+            raise GeoswimError(f"unknown axis pattern {axes!r}: use 'yaw-pitch' or a list")
+        axes = [(0.0, 0.0, 1.0) if j % 2 == 0 else (0.0, 1.0, 0.0) for j in range(n_links - 1)]
+    if len(axes) != n_links - 1:
+        raise GeoswimError(f"{n_links} links need {n_links - 1} joint axes, got {len(axes)}")
+    return LinkChain(
+        lengths=lengths,
+        joints=tuple(Joint(tuple(a)) for a in axes),
+        link_axis=(1.0, 0.0, 0.0),
+        reference=reference,
+        drag=_drag(drag, drag_ratio, False, lengths[0]),
+        planar=False,
+        name=name or f"spatial{n_links}",
     )
 
 
