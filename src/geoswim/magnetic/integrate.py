@@ -42,8 +42,12 @@ _A5 = np.ascontiguousarray(RK45.A, dtype=float)
 _B5 = np.ascontiguousarray(RK45.B, dtype=float)
 _E5 = np.ascontiguousarray(RK45.E, dtype=float)
 _P5 = np.ascontiguousarray(RK45.P, dtype=float)
-_C8 = np.ascontiguousarray(DOP853.C, dtype=float)  # 16 entries (12 stages + 3 extra + pad)
-_A8 = np.ascontiguousarray(DOP853.A, dtype=float)
+# Full 16-stage tables: 12 stages, the FSAL stage 12 (B row) and 3 dense-output stages.
+_A8 = np.zeros((16, 16))
+_A8[:12, :12] = DOP853.A
+_A8[12, :12] = DOP853.B
+_A8[13:, :] = DOP853.A_EXTRA
+_C8 = np.concatenate([DOP853.C, [1.0], DOP853.C_EXTRA]).astype(float)
 _B8 = np.ascontiguousarray(DOP853.B, dtype=float)
 _E38 = np.ascontiguousarray(DOP853.E3, dtype=float)
 _E58 = np.ascontiguousarray(DOP853.E5, dtype=float)

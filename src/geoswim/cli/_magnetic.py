@@ -1,0 +1,195 @@
+"""``geoswim magnetic simulate | sweep-frequency | limit-cycle`` (thesis Ch. 4).
+
+Lengths are printed in units of the link length ``L`` and speeds in ``L`` per second.
+``--m`` and ``--theta0`` take one value per link, either as ``--m 0.5 1`` or ``--m 0.5 --m 1``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import typer
+from typer.core import TyperCommand
+
+from ..errors import GeoswimError
+from ._common import emit_json, finite
+
+__all__ = ["register"]
+
+_MULTI = ("--m", "--theta0")
+
+
+def _is_number(tok: str) -> bool:
+    try:
+        float(tok)
+    except ValueError:
+        return False
+    return True
+
+
+class _MultiValueCommand(TyperCommand):
+    """Lets ``--m 0.5 1`` mean ``--m 0.5 --m 1`` (also for ``--theta0``)."""
+
+    def parse_args(self, ctx, args):
+        out, cur, seen = [], None, 0
+        for tok in args:
+            if tok in _MULTI:
+                cur, seen = tok, 0
+                continue
+            if cur is not None and _is_number(tok):
+                out.append(f"{cur}={tok}")
+                seen += 1
+                continue
+            if cur is not None and seen == 0:
+                out.extend([cur, tok])
+            else:
+                out.append(tok)
+            cur = None
+        if cur is not None and seen == 0:
+            out.append(cur)
+        return super().parse_args(ctx, out)
+
+
+def _chain(links: int, m: list[float], kappa: float, drag: float):
+    from ..magnetic import MagneticChain
+
+    if links < 1:
+        raise GeoswimError(f"--links must be >= 1, got {links}")
+    if len(m) != links:
+        raise GeoswimError(f"--m needs one magnetisation per link: {links} values, got {len(m)}")
+    finite("--m", *m)
+    finite("--kappa", kappa)
+    finite("--drag", drag)
+    if kappa < 0:
+        raise GeoswimError(f"--kappa must be >= 0, got {kappa}")
+    return MagneticChain(m_t=tuple(m), kappa=kappa, c_t=drag)
+
+
+def _field(input_: str, amplitude: float, frequency: float):
+    from ..magnetic.analysis import make_input
+
+    finite("--amplitude", amplitude)
+    finite("--frequency", frequency)
+    return make_input(input_, amplitude, frequency)
+
+
+def _theta0(theta0: list[float] | None, links: int):
+    if not theta0:
+        return np.zeros(links)
+    if len(theta0) != links:
+        raise GeoswimError(f"--theta0 needs {links} angles, got {len(theta0)}")
+    finite("--theta0", *theta0)
+    return np.asarray(theta0, dtype=float)
+
+
+LINKS = typer.Option(2, "--links", help="Number of links N.")
+M = typer.Option(..., "--m", help="Tangential magnetisation m_t of each link (N values).")
+KAPPA = typer.Option(0.0, "--kappa", help="Spring stiffness kappa [N m] (0: pinned joints).")
+INPUT = typer.Option("trans", "--input",
+                     help="trans | circle | turn | constant | sin | sin8 (see docs).")
+AMPL = typer.Option(1.0, "--amplitude", help="Field amplitude B0 [T] (also sets T_m).")
+DRAG = typer.Option(0.1, "--drag", help="Tangential drag c_t [N s m^-2] (c_n = 2 c_t).")
+JSON = typer.Option(False, "--json", help="Print JSON.")
+THETA0 = typer.Option(None, "--theta0", help="Initial link angles [rad] (N values).")
+
+
+def register(app: typer.Typer, magnetic_app: typer.Typer) -> None:
+    """Add the magnetic commands to ``geoswim magnetic``."""
+
+    @magnetic_app.command("simulate", cls=_MultiValueCommand)
+    def simulate_cmd(
+        links: int = LINKS, m: list[float] = M, kappa: float = KAPPA, input: str = INPUT,
+        amplitude: float = AMPL, frequency: float = typer.Option(..., "--frequency",
+                                                                 help="Field frequency [Hz]."),
+        cycles: int = typer.Option(..., "--cycles", help="Number of field cycles."),
+        theta0: list[float] | None = THETA0, drag: float = DRAG, json: bool = JSON,
+    ) -> None:
+        """Simulate a chain under a field input; displacement per cycle after transients."""
+        from ..magnetic import MagneticChain
+        from ..magnetic.analysis import steady_displacement
+        from ..magnetic.simulate import simulate_batch
+
+        ch = _chain(links, m, kappa, drag)
+        ch = MagneticChain(m_t=ch.m_t, kappa=kappa, c_t=drag, field_scale=abs(amplitude)
+                           if math.isfinite(amplitude) and amplitude > 0 else 1.0)
+        fld = _field(input, amplitude, frequency)
+        if cycles < 1:
+            raise GeoswimError(f"--cycles must be >= 1, got {cycles}")
+        th0 = _theta0(theta0, links)
+        Y = simulate_batch(ch, fld, np.arange(cycles + 1) / frequency, q0=th0)[0]
+        pos = Y[:, :2] / ch.L
+        d = steady_displacement(pos) if cycles >= 2 else pos[-1] - pos[0]
+        final = Y[-1].copy()
+        final[:2] /= ch.L
+        res = {"T_m": ch.T_m, "final_state": final, "displacement": pos[-1] - pos[0],
+               "displacement_per_cycle": d, "average_speed": float(np.hypot(*d) * frequency)}
+        if json:
+            emit_json(res)
+        else:
+            print(f"T_m = {ch.T_m:.6g} s; displacement = {res['displacement']} L; per cycle = "
+                  f"{d} L; average speed = {res['average_speed']:.6g} L/s")
+
+    @magnetic_app.command("sweep-frequency", cls=_MultiValueCommand)
+    def sweep_cmd(
+        links: int = LINKS, m: list[float] = M, kappa: float = KAPPA,
+        fmin: float = typer.Option(..., "--fmin", help="Lowest frequency [Hz]."),
+        fmax: float = typer.Option(..., "--fmax", help="Highest frequency [Hz]."),
+        points: int = typer.Option(40, "--points", help="Number of frequencies."),
+        cycles: int = typer.Option(100, "--cycles", help="Cycles per frequency."),
+        input: str = INPUT, amplitude: float = AMPL, drag: float = DRAG, json: bool = JSON,
+    ) -> None:
+        """Frequency sweep of the steady displacement per cycle and speed (Fig. 4.2)."""
+        from ..magnetic import MagneticChain
+        from ..magnetic.analysis import frequency_sweep
+
+        _chain(links, m, kappa, drag)
+        finite("--fmin", fmin)
+        finite("--fmax", fmax)
+        finite("--amplitude", amplitude)
+        if not (0 < fmin <= fmax):
+            raise GeoswimError(f"need 0 < --fmin <= --fmax, got {fmin}, {fmax}")
+        if points < 1 or cycles < 2:
+            raise GeoswimError("--points must be >= 1 and --cycles >= 2")
+        if not amplitude > 0:
+            raise GeoswimError(f"--amplitude must be > 0, got {amplitude}")
+        ch = MagneticChain(m_t=tuple(m), kappa=kappa, c_t=drag, field_scale=amplitude)
+        ds = frequency_sweep(ch, np.linspace(fmin, fmax, points), input=input,
+                             amplitude=amplitude, cycles=cycles)
+        res = {"T_m": ch.T_m, "frequency": ds.frequency.values,
+               "displacement_per_cycle": ds.displacement_per_cycle.values,
+               "average_speed": ds.average_speed.values,
+               "peak_frequency": ds.attrs["peak_frequency"]}
+        if json:
+            emit_json(res)
+        else:
+            print(f"T_m = {ch.T_m:.6g} s; peak frequency = {res['peak_frequency']:.6g} Hz; "
+                  f"peak speed = {ds.attrs['peak_speed']:.6g} L/s")
+
+    @magnetic_app.command("limit-cycle", cls=_MultiValueCommand)
+    def limit_cycle_cmd(
+        links: int = LINKS, m: list[float] = M, kappa: float = KAPPA, input: str = INPUT,
+        amplitude: float = AMPL,
+        frequency: float = typer.Option(..., "--frequency", help="Field frequency [Hz]."),
+        theta0: list[float] | None = THETA0, drag: float = DRAG, json: bool = JSON,
+    ) -> None:
+        """Fixed point of the stroboscopic map and its Floquet multipliers."""
+        from ..magnetic import MagneticChain
+        from ..magnetic.analysis import limit_cycle
+
+        _chain(links, m, kappa, drag)
+        fld = _field(input, amplitude, frequency)
+        if input in ("circle", "turn"):
+            raise GeoswimError("the rotating inputs are not periodic with the field period; "
+                               "use trans, constant, sin or sin8")
+        ch = MagneticChain(m_t=tuple(m), kappa=kappa, c_t=drag, field_scale=amplitude)
+        lc = limit_cycle(ch, fld, theta0=_theta0(theta0, links))
+        res = {"T_m": ch.T_m, "fixed_point": lc.fixed_point,
+               "floquet_multipliers": [[float(z.real), float(z.imag)] for z in lc.multipliers],
+               "floquet_moduli": np.abs(lc.multipliers), "stable": lc.stable,
+               "displacement_per_cycle": lc.displacement_per_cycle, "residual": lc.residual}
+        if json:
+            emit_json(res)
+        else:
+            print(f"fixed point = {lc.fixed_point} rad; |multipliers| = "
+                  f"{np.abs(lc.multipliers)}; stable = {lc.stable}")

@@ -1,0 +1,331 @@
+"""Analyses of magnetic swimmers (thesis Sec. 4.3-4.4, 4.6 and the stability question of Ch. 5).
+
+* :func:`steady_displacement` / :func:`displacement_per_cycle`: displacement per field cycle
+  after transients, average speed;
+* :func:`frequency_sweep` (Fig. 4.2), peak located;
+* :func:`poincare_map`, :func:`limit_cycle` (fixed point of the stroboscopic map and its
+  Floquet multipliers), :func:`floquet_vs_ratio`, :func:`basin` (Fig. 4.3);
+* :func:`regenerate_tables` (Tables 4.2-4.5).
+
+Lengths are reported in units of the chain's characteristic length ``L`` and speeds in
+``L`` per second.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import xarray as xr
+from numpy.typing import ArrayLike, NDArray
+
+from ..errors import GeoswimError
+from .fields import Harmonic, constant, sinusoid, u_circle, u_trans
+from .model import TABLE_4_1, MagneticChain
+from .simulate import simulate_batch
+
+__all__ = [
+    "PRINTED_TABLES",
+    "LimitCycle",
+    "basin",
+    "displacement_per_cycle",
+    "floquet_vs_ratio",
+    "frequency_sweep",
+    "limit_cycle",
+    "make_input",
+    "poincare_map",
+    "regenerate_tables",
+    "steady_displacement",
+]
+
+Array = NDArray[np.float64]
+
+INPUTS = ("trans", "circle", "constant", "sin", "sin8", "turn")
+
+
+def make_input(kind: str, amplitude: float, frequency: float) -> Harmonic:
+    """The named inputs of Tables 4.2-4.5 and Sec. 4.3 (amplitude ``B0`` [T], ``f`` [Hz]).
+
+    ``trans``: ``B0 (1, sin wt)``; ``constant``: ``B0 (1, 0)``; ``sin``: ``B0 (0, sin wt)``;
+    ``sin8``: ``B0 (0, 8 sin wt)``; ``circle``: Eq. 4.10 with ``w_slow = w/200``;
+    ``turn``: Eq. 4.10 with ``w_slow = w/20`` (turning in place).
+    """
+    if not (math.isfinite(frequency) and frequency > 0):
+        raise GeoswimError(f"frequency must be > 0 Hz, got {frequency}")
+    if not (math.isfinite(amplitude) and amplitude > 0):
+        raise GeoswimError(f"field amplitude must be positive and finite, got {amplitude}")
+    w = 2 * math.pi * frequency
+    if kind == "trans":
+        return u_trans(amplitude, frequency)
+    if kind == "constant":
+        return constant(amplitude, 0.0)
+    if kind == "sin":
+        return sinusoid((0.0, amplitude), frequency)
+    if kind == "sin8":
+        return sinusoid((0.0, 8 * amplitude), frequency)
+    if kind == "circle":
+        return u_circle(amplitude, frequency, w / 200)
+    if kind == "turn":
+        return u_circle(amplitude, frequency, w / 20)
+    raise GeoswimError(f"input must be one of {INPUTS}, got {kind!r}")
+
+
+def steady_displacement(positions: ArrayLike, transient: float = 0.5) -> Array:
+    """Displacement per cycle from positions sampled once per cycle ``(..., C + 1, 2)``.
+
+    The first ``transient`` fraction of the cycles is discarded; the result is the mean
+    displacement per cycle over the rest, ``(p_C - p_c0) / (C - c0)``.
+    """
+    p = np.asarray(positions, dtype=float)
+    C = p.shape[-2] - 1
+    if C < 1:
+        raise GeoswimError("need positions at two cycle boundaries at least")
+    if not 0 <= transient < 1:
+        raise GeoswimError(f"transient fraction must be in [0, 1), got {transient}")
+    c0 = min(math.floor(transient * C), C - 1)
+    return (p[..., C, :] - p[..., c0, :]) / (C - c0)
+
+
+def displacement_per_cycle(
+    chain: MagneticChain, field: Harmonic, *, cycles: int = 100, q0: ArrayLike | None = None,
+    transient: float = 0.5, rtol: float = 1e-8, atol: float = 1e-10, method: str = "DP8",
+) -> tuple[Array, float]:
+    """Steady displacement per cycle ``(dx, dy)`` [L] and average speed [L/s]."""
+    f = field.frequency
+    if not f > 0:
+        raise GeoswimError("a periodic field with frequency > 0 is needed")
+    T = 1 / f
+    Y = simulate_batch(chain, field, np.arange(cycles + 1) * T, q0=q0, method=method,
+                       rtol=rtol, atol=atol)[0]
+    d = steady_displacement(Y[:, :2] / chain.L, transient)
+    return d, float(np.hypot(*d) * f)
+
+
+def frequency_sweep(
+    chain: MagneticChain, frequencies: ArrayLike, *, input: str = "trans",
+    amplitude: float | None = None, cycles: int = 100, transient: float = 0.5,
+    q0: ArrayLike | None = None, rtol: float = 1e-8, atol: float = 1e-10,
+) -> xr.Dataset:
+    """Displacement per cycle and average speed against frequency (Fig. 4.2), one batch.
+
+    Returns a Dataset over ``frequency`` [Hz] with ``displacement_per_cycle``
+    (``frequency, component``) [L], ``average_speed`` [L/s] and ``displacement`` (over all
+    ``cycles``) [L]; ``attrs["peak_frequency"]`` is the grid maximum of the speed refined by
+    a parabola through its neighbours.
+    """
+    fr = np.asarray(frequencies, dtype=float).reshape(-1)
+    if fr.size < 1 or not np.all(np.isfinite(fr)) or np.any(fr <= 0):
+        raise GeoswimError("frequencies must be finite and > 0 Hz")
+    B0 = chain.field_scale if amplitude is None else amplitude
+    fields = [make_input(input, B0, f) for f in fr]
+    te = np.arange(cycles + 1)[None, :] / fr[:, None]
+    Y = simulate_batch(chain, fields, te, q0=q0, rtol=rtol, atol=atol)
+    pos = Y[..., :2] / chain.L
+    d = steady_displacement(pos, transient)
+    speed = np.hypot(d[:, 0], d[:, 1]) * fr
+    k = int(np.argmax(speed))
+    peak = float(fr[k])
+    if 0 < k < fr.size - 1:
+        x, y = fr[k - 1 : k + 2], speed[k - 1 : k + 2]
+        c2, c1, _ = np.polyfit(x, y, 2)
+        if c2 < 0:
+            peak = float(np.clip(-c1 / (2 * c2), x[0], x[-1]))
+    return xr.Dataset(
+        {
+            "displacement_per_cycle": (("frequency", "component"), d,
+                                       {"units": "L", "long_name": "steady displacement"}),
+            "average_speed": ("frequency", speed, {"units": "L/s"}),
+            "displacement": (("frequency", "component"), pos[:, -1] - pos[:, 0],
+                             {"units": "L", "long_name": f"displacement over {cycles} cycles"}),
+        },
+        coords={"frequency": ("frequency", fr, {"units": "Hz"}),
+                "component": ["x", "y"]},
+        attrs={"peak_frequency": peak, "peak_speed": float(speed[k]), "T_m": chain.T_m,
+               "L": chain.L, "input": input, "cycles": cycles, "transient": transient,
+               "length_unit": "L (characteristic length)"},
+    )
+
+
+def poincare_map(chain: MagneticChain, field: Harmonic, theta: ArrayLike, *,
+                 periods: int = 1, rtol: float = 1e-11, atol: float = 1e-12) -> Array:
+    """Stroboscopic map ``theta(0) -> theta(periods T)``, batched over ``theta (..., N)``.
+
+    The angle dynamics do not depend on ``(x, y)`` (uniform field), so this map on the
+    orientations alone carries the limit cycle's stability.
+    """
+    th = np.asarray(theta, dtype=float)
+    flat = th.reshape(-1, chain.n_links)
+    T = 1 / field.frequency
+    Y = simulate_batch(chain, field, np.array([0.0, periods * T]), q0=flat, rtol=rtol,
+                       atol=atol)
+    return Y[:, -1, 2:].reshape(th.shape)
+
+
+@dataclass(frozen=True)
+class LimitCycle:
+    """Fixed point of the stroboscopic map and its stability.
+
+    ``fixed_point``: angles [rad] at phase 0; ``multipliers``: Floquet multipliers (eigenvalues
+    of the map's Jacobian ``jacobian``), sorted by modulus; ``displacement_per_cycle``
+    ``(dx, dy)`` [L] on the cycle; ``residual``: ``|P(theta*) - theta*|``.
+    """
+
+    fixed_point: Array
+    multipliers: Array
+    jacobian: Array
+    displacement_per_cycle: Array
+    residual: float
+
+    @property
+    def stable(self) -> bool:
+        return bool(np.all(np.abs(self.multipliers) < 1))
+
+
+def limit_cycle(
+    chain: MagneticChain, field: Harmonic, *, theta0: ArrayLike | None = None,
+    settle_cycles: int = 60, newton_steps: int = 8, fd_step: float = 1e-5, tol: float = 1e-10,
+) -> LimitCycle:
+    """Find the fixed point by settling then Newton on ``P(theta) - theta`` (Jacobian by
+    central differences of one batched integration), and its Floquet multipliers."""
+    N = chain.n_links
+    th = np.zeros(N) if theta0 is None else np.asarray(theta0, dtype=float).reshape(N)
+    if settle_cycles:
+        th = poincare_map(chain, field, th, periods=settle_cycles)
+    E = np.eye(N) * fd_step
+
+    def jac_and_value(th):
+        pts = np.concatenate([th[None], th + E, th - E])
+        out = poincare_map(chain, field, pts)
+        return (out[1 : N + 1] - out[N + 1 :]).T / (2 * fd_step), out[0]
+
+    J, Pth = jac_and_value(th)
+    for _ in range(newton_steps):
+        r = Pth - th
+        if np.max(np.abs(r)) < tol:
+            break
+        th = th - np.linalg.solve(J - np.eye(N), r)
+        J, Pth = jac_and_value(th)
+    T = 1 / field.frequency
+    Y = simulate_batch(chain, field, np.array([0.0, T]), q0=th, rtol=1e-11, atol=1e-12)[0]
+    mult = np.linalg.eigvals(J)
+    mult = mult[np.argsort(-np.abs(mult))]
+    return LimitCycle(fixed_point=th, multipliers=mult, jacobian=J,
+                      displacement_per_cycle=(Y[-1, :2] - Y[0, :2]) / chain.L,
+                      residual=float(np.max(np.abs(Pth - th))))
+
+
+def floquet_vs_ratio(
+    ratios: ArrayLike, *, frequency: float = 7.6, m1: float = 0.5, kappa: float = 0.0,
+    amplitude: float = 1.0, **chain_kwargs,
+) -> xr.Dataset:
+    """Floquet multipliers of the two-link ``u_trans`` limit cycle against ``m2 / m1``.
+
+    The chain is ``m_t = (m1, ratio m1)``; returns multipliers' moduli, the fixed point and
+    the displacement per cycle over ``ratio``.
+    """
+    rs = np.asarray(ratios, dtype=float).reshape(-1)
+    mods, fps, disp = [], [], []
+    for r in rs:
+        ch = MagneticChain(m_t=(m1, r * m1), kappa=kappa, **chain_kwargs)
+        lc = limit_cycle(ch, make_input("trans", amplitude, frequency))
+        mods.append(np.abs(lc.multipliers))
+        fps.append(lc.fixed_point)
+        disp.append(lc.displacement_per_cycle)
+    return xr.Dataset(
+        {"multiplier_modulus": (("ratio", "mode"), np.array(mods)),
+         "fixed_point": (("ratio", "link"), np.array(fps), {"units": "rad"}),
+         "displacement_per_cycle": (("ratio", "component"), np.array(disp), {"units": "L"})},
+        coords={"ratio": ("ratio", rs, {"long_name": "m2 / m1"}), "mode": [0, 1],
+                "link": [1, 2], "component": ["x", "y"]},
+        attrs={"frequency": frequency, "m1": m1, "kappa": kappa},
+    )
+
+
+def basin(
+    chain: MagneticChain, field: Harmonic, *, samples: int = 200, cycles: int = 60,
+    seed: int = 0, tol: float = 1e-3, fixed_point: ArrayLike | None = None,
+) -> xr.Dataset:
+    """Random initial orientations in ``[-pi, pi]^N`` (seeded) and where they end up.
+
+    ``converged`` marks samples whose stroboscopic state after ``cycles`` periods equals the
+    fixed point modulo ``2 pi`` within ``tol`` (Fig. 4.3's question: how large is the basin).
+    """
+    rng = np.random.default_rng(seed)
+    th0 = rng.uniform(-np.pi, np.pi, (samples, chain.n_links))
+    fp = (limit_cycle(chain, field).fixed_point if fixed_point is None
+          else np.asarray(fixed_point, dtype=float))
+    th = poincare_map(chain, field, th0, periods=cycles, rtol=1e-9, atol=1e-10)
+    wrapped = np.angle(np.exp(1j * (th - fp)))
+    conv = np.max(np.abs(wrapped), axis=1) < tol
+    return xr.Dataset(
+        {"initial": (("sample", "link"), th0, {"units": "rad"}),
+         "final": (("sample", "link"), th, {"units": "rad"}),
+         "converged": ("sample", conv)},
+        coords={"sample": np.arange(samples), "link": np.arange(1, chain.n_links + 1)},
+        attrs={"fraction_converged": float(conv.mean()), "fixed_point": fp.tolist(),
+               "cycles": cycles, "seed": seed},
+    )
+
+
+#: Tables 4.2-4.5 as read from the thesis (rows: inputs, columns: magnetisations), see
+#: docs/magnetic.md for how the garbled layout was read; ``None`` where the table has no row.
+PRINTED_TABLES = {
+    "4.2": {"columns": ((1, 1), (1, 2), (0, 1)), "spring": False,
+            "rows": {"trans": (0.04, 18.12, 0.14), "constant": (0, 0, 0),
+                     "sin": (0.013, 0.104, 0)}},
+    "4.3": {"columns": ((1, 1), (1, 2), (0, 1)), "spring": True,
+            "rows": {"trans": (0.26, 17.12, 2.4), "constant": (0, 0, 0),
+                     "sin": (0.02, 1.504, 2.49), "sin8": (2.251, 19, 1.9)}},
+    "4.4": {"columns": ((1, 4.54, 0), (1, 4.54, 1), (1, 4.54, 4.54)), "spring": False,
+            "rows": {"trans": (21.47, 0.1, 35.81), "constant": (0, 0, 0),
+                     "sin": (0.133, 0.03, 0.02), "sin8": (3.48, 2.4, 1.56)}},
+    "4.5": {"columns": ((1, 4.54, 0), (1, 4.54, 1), (1, 4.54, 4.54)), "spring": True,
+            "rows": {"trans": (20.525, 0.33, 35.88), "constant": (0, 0, 0),
+                     "sin": (2.68, 0.260, 3.054), "sin8": (21.69, 2.06, 2.713)}},
+}
+
+
+def regenerate_tables(
+    *, frequency: float = 7.6, duration: float = 100.0, kappa: float = TABLE_4_1["kappa"],
+    tables: tuple[str, ...] = ("4.2", "4.3", "4.4", "4.5"), rtol: float = 1e-8,
+) -> dict[str, xr.Dataset]:
+    """Tables 4.2-4.5: net displacement [L] in ``duration`` seconds from ``theta = 0``.
+
+    Magnetisation ratios ``(1, r2[, r3])`` are realised as ``m_t = ratios / max(ratios)`` (the
+    largest link has ``m_t = 1``, as Sec. 4.3.1's ``(0.5, 1)``).  Each Dataset holds
+    ``displacement`` (``input, magnetization``) = ``|p(duration) - p(0)|``, the signed
+    ``dx``, ``dy``, the steady ``per_cycle`` displacement magnitude and the ``printed`` value.
+    """
+    out = {}
+    cycles = round(duration * frequency)
+    te = np.arange(cycles + 1) / frequency
+    for name in tables:
+        spec = PRINTED_TABLES[name]
+        cols = spec["columns"]
+        rows = list(spec["rows"])
+        chains, fields = [], []
+        for r in rows:
+            for c in cols:
+                m = np.asarray(c, dtype=float) / max(c)
+                chains.append(MagneticChain(m_t=tuple(m), kappa=kappa if spec["spring"] else 0.0))
+                fields.append(make_input(r, 1.0, frequency))
+        Y = simulate_batch(chains, fields, te, rtol=rtol, atol=1e-10)
+        pos = Y[..., :2]  # L = 1 m for every chain here
+        net = (pos[:, -1] - pos[:, 0]).reshape(len(rows), len(cols), 2)
+        per = steady_displacement(pos).reshape(len(rows), len(cols), 2)
+        labels = [str(tuple(c)) for c in cols]
+        printed = np.array([spec["rows"][r] for r in rows], dtype=float)
+        out[name] = xr.Dataset(
+            {"displacement": (("input", "magnetization"), np.hypot(net[..., 0], net[..., 1]),
+                              {"units": "L"}),
+             "dx": (("input", "magnetization"), net[..., 0], {"units": "L"}),
+             "dy": (("input", "magnetization"), net[..., 1], {"units": "L"}),
+             "per_cycle": (("input", "magnetization"), np.hypot(per[..., 0], per[..., 1]),
+                           {"units": "L"}),
+             "printed": (("input", "magnetization"), printed)},
+            coords={"input": rows, "magnetization": labels},
+            attrs={"frequency": frequency, "duration": duration, "spring": spec["spring"],
+                   "kappa": kappa if spec["spring"] else 0.0, "links": len(cols[0])},
+        )
+    return out

@@ -1,0 +1,141 @@
+"""Geometric decoupling of the spring-free two-link swimmer (thesis Sec. 4.5.1, Eq. 4.19-4.22).
+
+Without springs ``q' = G(theta) u`` (Eq. 4.18) splits into ``p' = P(theta) u`` (the rows
+``x, y`` of ``G``; ``p`` is the free end of link 1) and ``theta' = H(theta) u`` (the angle
+rows).  Where ``H`` is invertible, ``u = H^-1 theta'`` and ``p' = J(theta) theta'`` with
+``J = P H^-1`` (Eq. 4.21).  For a closed loop ``c`` in the ``(theta1, theta2)`` plane,
+Green's theorem gives, row by row (corrected Eq. 4.22)::
+
+    Delta p = integral_0^T p' dt = oint_c J dtheta = + iint_S curl J dtheta1 dtheta2,
+    curl J_r = d J_r2 / d theta1 - d J_r1 / d theta2,
+
+``S`` the region the loop encloses *counter-clockwise* (signed by the winding number).  The
+thesis prints ``p(T) = int p(t) dt`` (the integrand should be ``p'``) and a minus sign that
+belongs only to clockwise loops.  Since ``p`` is a world-frame position (the group is
+abelian), the formula is exact, not a small-loop approximation, as long as ``S`` avoids the
+singular set.
+
+``H`` is singular where the links are parallel (``theta1 - theta2 = k pi``) for tangential
+magnetisations: both magnetic torques are then the same function of one field component.
+The area integral here uses the cone ``(s, t) -> c0 + s (c(t) - c0)``, whose pull-back of
+``curl J dtheta1 dtheta2`` is ``curl J * s (c - c0) x c'``: it equals the line integral for
+any loop (Stokes on the cone) whenever the cone stays away from the singular set.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import xarray as xr
+from numpy.typing import ArrayLike, NDArray
+
+from ...errors import GeoswimError
+from ..model import MagneticChain, NondimChain
+from . import _dyn
+
+__all__ = [
+    "area_integral",
+    "curl_J",
+    "curl_map",
+    "det_H",
+    "line_integral",
+    "split",
+    "two_link",
+]
+
+Array = NDArray[np.float64]
+
+
+def two_link(m1: float = 0.5, m2: float = 1.0) -> NondimChain:
+    """The spring-free two-link chain of Sec. 4.3.1 (default ``m_t = (0.5, 1)``)."""
+    nd = MagneticChain(m_t=(m1, m2), kappa=0.0).nondim()
+    return nd
+
+
+def _check_two_link(nd: NondimChain) -> None:
+    if nd.n_links != 2 or np.any(nd.alpha != 0):
+        raise GeoswimError("the decoupling J = P H^-1 is for the spring-free two-link "
+                           "swimmer (two links, kappa = 0)")
+
+
+def split(nd: NondimChain, theta: ArrayLike) -> tuple[NDArray, NDArray]:
+    """``P(theta)`` and ``H(theta)`` (each ``(..., 2, 2)``, Eq. 4.19-4.20), complex-safe."""
+    _check_two_link(nd)
+    G = _dyn.affine(nd, np.asarray(theta))[1]
+    return G[..., :2, :], G[..., 2:, :]
+
+
+def det_H(nd: NondimChain, theta: ArrayLike) -> Array:
+    """``det H(theta)``; zero on the singular set."""
+    return np.linalg.det(split(nd, np.asarray(theta, dtype=float))[1])
+
+
+def J_matrix(nd: NondimChain, theta: ArrayLike) -> NDArray:
+    """``J = P H^-1`` (Eq. 4.21c), ``(..., 2, 2)``: rows ``x, y``, columns ``theta1, theta2``."""
+    P, H = split(nd, theta)
+    return np.swapaxes(np.linalg.solve(np.swapaxes(H, -1, -2), np.swapaxes(P, -1, -2)), -1, -2)
+
+
+def curl_J(nd: NondimChain, theta: ArrayLike) -> Array:
+    """``curl J_r = dJ_r2/dtheta1 - dJ_r1/dtheta2`` for ``r = x, y`` (exact complex step),
+    shape ``(..., 2)``."""
+    th = np.asarray(theta, dtype=float)
+    dJ = []
+    for k in range(2):
+        e = np.zeros(2)
+        e[k] = _dyn.STEP
+        dJ.append(np.imag(J_matrix(nd, th + 1j * e)) / _dyn.STEP)
+    return dJ[0][..., :, 1] - dJ[1][..., :, 0]
+
+
+def curl_map(nd: NondimChain, n: int = 181, lim: float = math.pi) -> xr.Dataset:
+    """``curl J`` and ``det H`` on an ``n x n`` grid over ``[-lim, lim]^2`` (Fig. 4.8).
+
+    Grid points closer than ``1e-9`` to the singular set are NaN.
+    """
+    g = np.linspace(-lim, lim, n)
+    T1, T2 = np.meshgrid(g, g, indexing="ij")
+    th = np.stack([T1, T2], axis=-1)
+    sing = np.abs(np.sin(T1 - T2)) < 1e-9
+    th_safe = np.where(sing[..., None], th + 1e-3, th)
+    c = curl_J(nd, th_safe)
+    c[sing] = np.nan
+    return xr.Dataset(
+        {"curl_J": (("theta1", "theta2", "component"), c,
+                    {"long_name": "curl J = dJ_r2/dtheta1 - dJ_r1/dtheta2", "units": "L/rad^2"}),
+         "det_H": (("theta1", "theta2"), det_H(nd, th_safe))},
+        coords={"theta1": g, "theta2": g, "component": ["x", "y"]},
+        attrs={"m_t": nd.mt.tolist()},
+    )
+
+
+def line_integral(nd: NondimChain, theta: ArrayLike) -> Array:
+    """``oint J dtheta`` along a closed sampled loop ``theta (M, 2)`` (endpoint not repeated;
+    periodic trapezoid on the chords' midpoints)."""
+    th = np.asarray(theta, dtype=float)
+    d = np.roll(th, -1, axis=0) - th
+    mid = th + 0.5 * d
+    d = (d + np.pi) % (2 * np.pi) - np.pi  # a loop may wrap around the torus
+    return np.einsum("mrk,mk->r", J_matrix(nd, mid).real, d)
+
+
+def area_integral(nd: NondimChain, loop, n_s: int = 24, n_t: int = 256,
+                  centre: ArrayLike | None = None) -> Array:
+    """``iint_S curl J`` for a loop given as a callable ``c(t), c'(t)`` on ``[0, 1)``
+    (a :class:`~geoswim.gaits.FourierGait` ``gait`` works via ``(gait.alpha, gait.alpha_dot)``
+    with ``t`` scaled to its period); Gauss-Legendre in ``s``, periodic trapezoid in ``t``."""
+    c, cdot, period = loop
+    t = np.arange(n_t) / n_t * period
+    C = np.asarray(c(t), dtype=float)
+    Cd = np.asarray(cdot(t), dtype=float)
+    c0 = C.mean(axis=0) if centre is None else np.asarray(centre, dtype=float)
+    s, ws = np.polynomial.legendre.leggauss(n_s)
+    s, ws = 0.5 * (s + 1), 0.5 * ws
+    pts = c0 + s[:, None, None] * (C - c0)[None]
+    if np.min(np.abs(np.sin(pts[..., 0] - pts[..., 1]))) < 1e-3:
+        raise GeoswimError("the loop's enclosed region reaches the singular set "
+                           "theta1 - theta2 = k pi, where curl J is unbounded")
+    cross = (C - c0)[:, 0] * Cd[:, 1] - (C - c0)[:, 1] * Cd[:, 0]
+    cj = curl_J(nd, pts)  # (n_s, n_t, 2)
+    return np.einsum("s,st,t,str->r", ws * s, np.ones((n_s, n_t)), cross, cj) * period / n_t
