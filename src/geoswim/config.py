@@ -228,7 +228,7 @@ class RunSpec(_Strict):
     duration: Positive | None = None
     samples: int = Field(default=401, ge=2)
     q0: list[float] | None = None
-    method: Literal["DP5", "DP8", "scipy-RK45", "scipy-DOP853"] = "DP5"
+    method: Literal["DP5", "DP8", "scipy-RK45", "scipy-DOP853"] = "DP8"
     rtol: Positive = 1e-8
     atol: Positive = 1e-10
 
@@ -481,7 +481,7 @@ class RunConfig:
     duration: float | None = None
     samples: int = 401
     q0: tuple[float, ...] | None = None
-    method: str = "DP5"
+    method: str = "DP8"
     rtol: float = 1e-8
     atol: float = 1e-10
 
