@@ -121,6 +121,7 @@ def simulate(
     g0: ArrayLike | None = None,
     t0: float = 0.0,
     check: bool = True,
+    backend: str = "numpy",
 ) -> Trajectory:
     """Reconstruct the motion of ``chain`` executing ``gait`` for ``cycles`` periods.
 
@@ -132,7 +133,11 @@ def simulate(
     g0: initial pose (3x3 for planar, 4x4 for spatial chains); identity by default.
     t0: start time within the gait.
     check: refuse gaits whose shapes fold or cross the links.
+    backend: ``"numpy"`` (vectorised NumPy) or ``"numba"`` (the compiled, cached kernel of
+        :mod:`geoswim.fastrecon`; same method, same result to rounding).
     """
+    if backend not in ("numpy", "numba"):
+        raise GeoswimError(f"backend must be 'numpy' or 'numba', got {backend!r}")
     if gait.n != chain.n_joints:
         raise GeoswimError(
             f"gait {gait.name!r} has {gait.n} shape variables but {chain.name} has "
@@ -149,6 +154,14 @@ def simulate(
     t = t0 + h * np.arange(n_steps + 1)
     if check:
         chain.check_shape(gait.sample(max(64, 8 * gait.order)))
+    g_start = None if g0 is None else _check_pose(g0, group.matrix_size)
+    if backend == "numba":
+        from .fastrecon import reconstruct_batch
+
+        res = reconstruct_batch(chain, gait, cycles=cycles, steps_per_cycle=steps_per_cycle,
+                                t0=t0, g0=g_start, save="all")
+        return Trajectory(t=t, g=res.g[0], alpha=gait.alpha(t), chain=chain, gait=gait,
+                          odometry=res.odometry[0])
     # Body velocities at both Gauss nodes of every step, in one batched evaluation.
     nodes = t[:-1, None] + h * np.array([0.5 - _SQ3 / 6, 0.5 + _SQ3 / 6])
     xi = body_velocity(chain, gait, nodes)  # (n_steps, 2, dim)
@@ -157,7 +170,7 @@ def simulate(
     Omega = h / 2 * (X1 + X2) + _SQ3 / 12 * h * h * (X1 @ X2 - X2 @ X1)
     steps = group.exp(group.vee(Omega))
     g = np.empty((n_steps + 1, group.matrix_size, group.matrix_size))
-    g[0] = group.identity() if g0 is None else _check_pose(g0, group.matrix_size)
+    g[0] = group.identity() if g_start is None else g_start
     for k in range(n_steps):
         g[k + 1] = g[k] @ steps[k]
     # Raw odometry: Gauss quadrature of xi (order 4 as well).
