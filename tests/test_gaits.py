@@ -67,6 +67,7 @@ def test_toml_round_trip(tmp_path):
         ("period = 1\n[[alpha]]\noffset = 1.0\nsine = [1.0]\n", "sine"),
         ("period = 1\nalpha = []\n", "alpha"),
         ("period = = 1", "not valid TOML"),
+        ("kind = \"field\"\nperiod = 1\n[[alpha]]\noffset = 1.0\n", "kind"),
     ],
 )
 def test_bad_gait_files_name_the_field(tmp_path, text, match):
@@ -82,3 +83,9 @@ def test_unknown_gait_and_missing_file(tmp_path):
         get_gait("moonwalk")
     with pytest.raises(GeoswimError, match="does not exist"):
         load_gait(tmp_path / "none.toml")
+
+
+def test_kind_tag_is_accepted(tmp_path):
+    f = tmp_path / "k.toml"
+    f.write_text('kind = "gait"\nperiod = 1.0\n[[alpha]]\noffset = 0.5\nsin = [0.1]\n')
+    np.testing.assert_allclose(load_gait(f).alpha(0.25), [0.6])

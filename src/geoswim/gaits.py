@@ -200,7 +200,13 @@ def _describe(err: ValidationError, source: str) -> str:
 
 
 def gait_from_mapping(data: dict, *, source: str = "gait", name: str = "gait") -> FourierGait:
-    """Build a gait from a parsed TOML mapping, with messages naming source and field."""
+    """Build a gait from a parsed TOML mapping, with messages naming source and field.
+
+    An optional ``kind = "gait"`` key (the configuration files' tag) is accepted."""
+    data = dict(data)
+    kind = data.pop("kind", "gait")
+    if kind != "gait":
+        raise GeoswimError(f"{source}: field 'kind' = {kind!r}: a gait file has kind = \"gait\"")
     try:
         spec = GaitSpec.model_validate(data)
     except ValidationError as err:
