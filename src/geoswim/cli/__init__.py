@@ -23,11 +23,13 @@ app = typer.Typer(
     no_args_is_help=True,
     pretty_exceptions_enable=False,
     add_completion=False,
+    rich_markup_mode=None,  # help texts quote equations like [g1, g2]: no markup
 )
 magnetic_app = typer.Typer(
     help="Magneto-elastic swimmers driven by uniform magnetic fields (thesis Ch. 4).",
     no_args_is_help=True,
     pretty_exceptions_enable=False,
+    rich_markup_mode=None,
 )
 app.add_typer(magnetic_app, name="magnetic")
 

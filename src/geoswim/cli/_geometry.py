@@ -90,7 +90,7 @@ def register(app: typer.Typer, magnetic_app: typer.Typer) -> None:
         out: Path | None = typer.Option(None, "--out", help="netCDF file for the maps"),
         json_out: bool = typer.Option(False, "--json", help="print JSON"),
     ) -> None:
-        """sigma_min of [g1 .. g6] (Eq. 3.14-3.15) over D on a grid x grid mesh."""
+        """Smallest singular value of [g1..g6] (Eq. 3.14-3.15) over the shape domain."""
         from ..geometry import sigma_min_grid
 
         chain = load_swimmer(swimmer)
