@@ -149,7 +149,7 @@ def test_compiled_kernel_matches_numpy(N, cargo):
         u = RNG.normal(size=2)
         out = np.empty(N + 2)
         rates_uniform(q, u[0], u[1], P, N, np.empty((N + 2, N + 2)), np.empty(N + 2),
-                      np.empty((N + 4, 3)), out)
+                      np.empty((N + 5, 3)), out)
         np.testing.assert_allclose(out, dyn.rates(nd, q, u), atol=1e-12)
 
 

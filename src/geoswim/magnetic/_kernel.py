@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from numba import njit
 
 SEG_COLS = 10
@@ -43,10 +42,11 @@ def _add_jkj(A, ja, jb, K, wa, wb):
 
 @njit(cache=True)
 def rates_uniform(q, bx, by, P, N, A, Q, W, out):
-    """``out = q'`` for the uniform field ``(bx, by)``; ``A (n, n)``, ``Q (n)``, ``W (N+4, 3)``.
+    """``out = q'`` for the uniform field ``(bx, by)``; ``A (n, n)``, ``Q (n)``, ``W (N+5, 3)``.
 
-    ``W`` rows ``0..N-1`` hold ``l_j n_j``; rows ``N..N+3`` are scratch (K and Jacobian
-    columns).  Solves the SPD system by an in-place Cholesky factorisation.
+    ``W`` rows ``0..N-1`` hold ``l_j n_j``; rows ``N..N+2`` the link resistance ``K`` and rows
+    ``N+3, N+4`` two Jacobian columns (views, no allocation).  Solves the SPD system by an
+    in-place Cholesky factorisation.
     """
     n = N + 2
     for i in range(n):
@@ -57,9 +57,9 @@ def rates_uniform(q, bx, by, P, N, A, Q, W, out):
         th = q[2 + j]
         W[j, 0] = -P[j] * math.sin(th)
         W[j, 1] = P[j] * math.cos(th)
-    K = np.empty((3, 3))
-    ja = np.empty(3)
-    jb = np.empty(3)
+    K = W[N : N + 3]
+    ja = W[N + 3]
+    jb = W[N + 4]
     for i in range(N):
         th = q[2 + i]
         c = math.cos(th)

@@ -88,7 +88,7 @@ def _integrate_one(method, y0, t0, t_eval, P, N, seg, nseg, rtol, atol, max_step
     F = np.empty((7, n))
     A = np.empty((n, n))
     Q = np.empty(n)
-    W = np.empty((N + 4, 3))
+    W = np.empty((N + 5, 3))
     nfev = 0
     t = t0
     k = 0

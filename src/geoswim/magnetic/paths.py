@@ -110,7 +110,7 @@ def rectangle(chain: MagneticChain, width: float = 4.0, height: float = 2.0, *,
 
 def circle(chain: MagneticChain, *, ratio: float = 200.0, frequency: float = 7.6,
            amplitude: float = 1.0, revolutions: float = 1.0) -> dict:
-    """``u_circle`` (Eq. 4.10) with ``w_slow = w / ratio``: the head path over
+    """``u_circle`` (Eq. 4.10) with ``w_slow = w / ratio``: the chain centroid's path over
     ``revolutions`` slow turns, a least-squares circle fitted to it (radius [L], residual) and
     the radius ``v0 / w_slow`` a swimmer following the field instantly would trace."""
     w = 2 * math.pi * frequency
@@ -119,7 +119,7 @@ def circle(chain: MagneticChain, *, ratio: float = 200.0, frequency: float = 7.6
     n = math.ceil(T * frequency)
     t = np.linspace(0, T, n + 1)
     tr = simulate(chain, u_circle(amplitude, frequency, ws), t)
-    p = tr.head[n // 4 :] / chain.L  # drop the first quarter (transient)
+    p = centre(chain, tr.states)[n // 4 :]  # drop the first quarter (transient)
     A = np.column_stack([2 * p, np.ones(len(p))])
     sol, *_ = np.linalg.lstsq(A, np.sum(p**2, 1), rcond=None)
     c = sol[:2]
@@ -128,7 +128,7 @@ def circle(chain: MagneticChain, *, ratio: float = 200.0, frequency: float = 7.6
     v0 = float(np.hypot(*_v0(chain, amplitude, frequency)))
     return {"trajectory": tr, "radius": R, "centre": c, "fit_rms": resid,
             "predicted_radius": v0 / ws, "w_slow": ws,
-            "net_displacement": float(np.linalg.norm(tr.head[-1] - tr.head[0]) / chain.L)}
+            "net_displacement": float(np.linalg.norm(p[-1] - centre(chain, tr.states[0])))}
 
 
 def follow_waypoints(chain: MagneticChain, waypoints: ArrayLike, *, frequency: float = 7.6,
