@@ -81,7 +81,7 @@ def equilibrium(nd: NondimChain, u0: ArrayLike = (1.0, 0.0), theta0: ArrayLike |
         F = _dyn.state_rates(nd, th, u0)[2:].real
         if np.max(np.abs(F)) < tol:
             return th
-        Jf = _dyn.jacobian(lambda t: _dyn.state_rates(nd, t, u0)[2:], th)
+        Jf = _dyn.jacobian(lambda t: _dyn.state_rates(nd, t, u0)[..., 2:], th)
         step = np.linalg.lstsq(Jf, -F, rcond=None)[0]
         th = th + step
     raise GeoswimError("no equilibrium of the constant field found near the start; give "
