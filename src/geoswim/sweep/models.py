@@ -1,0 +1,245 @@
+"""What a sweep can run: models with named, unit-carrying parameters and scalar outputs.
+
+Each model maps a batch of parameter points (arrays of equal length, or scalars for fixed
+parameters) to a dict of scalar outputs per point, in one batched, compiled call, so that a
+chunk of a sweep never holds a trajectory in memory.
+
+* ``magnetic``: a two-link magneto-elastic swimmer (:mod:`geoswim.magnetic`, thesis Sec. 4.3)
+  with ``m_t = (m_t1, ratio m_t1)`` in a named field input of amplitude ``B0`` and frequency
+  ``f``, integrated by the compiled Dormand-Prince kernel for ``cycles`` periods.  Output: the
+  steady displacement per cycle ``(p(C) - p(c0)) / (C - c0)`` (``c0 = floor(transient C)``)
+  in units of ``L``, the average speed ``|d| f`` [L/s] and the integrator status.  The state at
+  ``c0`` periods is a step end point (the run is split there), never an interpolated one.
+* ``gait``: an internally actuated preset swimmer (:mod:`geoswim.bodies`) on a Fourier gait
+  (a named thesis gait scaled about its centre, or an ellipse in shape space), reconstructed by
+  compiled Magnus-4 (:mod:`geoswim.fastrecon`).  Output: the final position in body lengths,
+  the net rotation angle and the displacement in body lengths after ``cycles`` periods.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..errors import GeoswimError
+
+__all__ = ["MODELS", "Model", "Param"]
+
+Array = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class Param:
+    """A model parameter: units, default, ``kind`` (``float``, ``int``, ``str``), allowed
+    ``choices`` for strings, and whether it may be a grid axis."""
+
+    units: str
+    default: float | int | str
+    kind: str = "float"
+    choices: tuple[str, ...] = ()
+    sweepable: bool = True
+    doc: str = ""
+
+
+@dataclass(frozen=True)
+class Model:
+    """A sweepable model: parameters, outputs ``name -> (units, long_name)`` and ``compute``."""
+
+    name: str
+    params: dict[str, Param]
+    outputs: dict[str, tuple[str, str]]
+    compute: Callable[[dict], dict[str, Array]]
+    int_outputs: tuple[str, ...] = field(default=())
+
+    def check_fixed(self, fixed: dict) -> None:
+        """Refuse fixed values of the wrong type or outside the choices (ValueError)."""
+        for name, v in fixed.items():
+            p = self.params[name]
+            if p.kind == "str":
+                if not isinstance(v, str) or (p.choices and v not in p.choices):
+                    raise ValueError(f"{name} must be one of {list(p.choices)}, got {v!r}")
+            elif isinstance(v, str) or not math.isfinite(float(v)):
+                raise ValueError(f"{name} must be a finite number, got {v!r}")
+            elif p.kind == "int" and float(v) != int(v):
+                raise ValueError(f"{name} must be an integer, got {v!r}")
+
+    def check_axes(self, names: list[str]) -> None:
+        for n in names:
+            if not self.params[n].sweepable:
+                raise ValueError(f"parameter {n!r} cannot be swept (one value per sweep): put "
+                                 "it in [fixed]")
+
+    def values(self, points: dict[str, Array], fixed: dict) -> dict:
+        """All parameters for a batch: swept arrays, fixed values, then defaults."""
+        out = {n: p.default for n, p in self.params.items()}
+        out.update(fixed)
+        out.update(points)
+        return out
+
+
+# -- magnetic two-link swimmer ---------------------------------------------------------------
+
+def _magnetic(v: dict) -> dict[str, Array]:
+    from ..magnetic import MagneticChain
+    from ..magnetic.analysis import make_input
+    from ..magnetic.integrate import integrate_batch
+
+    n = max(np.size(x) for x in v.values() if not isinstance(x, str))
+    num = {k: np.broadcast_to(np.asarray(x, dtype=float), (n,)) for k, x in v.items()
+           if not isinstance(x, str)}
+    chains: dict[tuple, tuple] = {}
+    P = np.empty((n, 7 * 2 + 4))
+    Tm = np.empty(n)
+    segs = []
+    for i in range(n):
+        key = (num["m_t1"][i], num["ratio"][i], num["kappa"][i], num["c_t"][i],
+               num["length"][i], num["amplitude"][i])
+        if key not in chains:
+            c = MagneticChain(m_t=(key[0], key[0] * key[1]), kappa=key[2], c_t=key[3],
+                              lengths=key[4], field_scale=key[5])
+            chains[key] = (c.nondim().packed(), c.T_m)
+        P[i], Tm[i] = chains[key]
+        fld = make_input(v["input"], float(num["amplitude"][i]), float(num["frequency"][i]))
+        segs.append(fld.segments(Tm[i], float(num["amplitude"][i])))
+    f = num["frequency"]
+    C = num["cycles"]
+    if np.any(C < 1) or np.any(C != np.round(C)):
+        raise GeoswimError("cycles must be a whole number >= 1")
+    tr = num["transient"]
+    if np.any((tr < 0) | (tr >= 1)):
+        raise GeoswimError("transient must lie in [0, 1)")
+    c0 = np.minimum(np.floor(tr * C), C - 1)
+    period = 1.0 / (f * Tm)  # dimensionless field period
+    kw = {"method": v["method"], "rtol": float(v["rtol"]), "atol": float(v["atol"]),
+          "n_links": 2}
+    q0 = np.zeros((n, 4))
+    Y1, s1, _ = integrate_batch(P, segs, q0, (c0 * period)[:, None], **kw)
+    Y2, s2, _ = integrate_batch(P, segs, Y1[:, 0], (C * period)[:, None], t0=c0 * period,
+                                **kw)
+    status = np.maximum(s1, s2)
+    d = (Y2[:, 0, :2] - Y1[:, 0, :2]) / (C - c0)[:, None]
+    d[status != 0] = np.nan
+    return {
+        "displacement_per_cycle_x": d[:, 0],
+        "displacement_per_cycle_y": d[:, 1],
+        "average_speed": np.hypot(d[:, 0], d[:, 1]) * f,
+        "status": status,
+    }
+
+
+def _magnetic_model() -> Model:
+    from ..magnetic.analysis import INPUTS
+
+    return Model(
+        name="magnetic",
+        params={
+            "frequency": Param("Hz", 8.0, doc="field frequency f"),
+            "amplitude": Param("T", 1.0, doc="field amplitude B0 (also the field scale)"),
+            "m_t1": Param("1", 1.0, doc="tangential magnetisation of link 1"),
+            "ratio": Param("1", 2.0, doc="magnetisation ratio m_t2 / m_t1"),
+            "kappa": Param("N m", 0.01, doc="joint spring stiffness"),
+            "c_t": Param("N s m^-2", 0.1, doc="tangential RFT drag per length"),
+            "length": Param("m", 1.0, doc="link length"),
+            "cycles": Param("1", 20, kind="int", doc="field periods simulated"),
+            "transient": Param("1", 0.5, doc="fraction of cycles discarded"),
+            "rtol": Param("1", 1e-6, sweepable=False),
+            "atol": Param("1", 1e-8, sweepable=False),
+            "input": Param("", "trans", kind="str", choices=INPUTS, sweepable=False),
+            "method": Param("", "DP8", kind="str", choices=("DP5", "DP8"), sweepable=False),
+        },
+        outputs={
+            "displacement_per_cycle_x": ("L", "steady displacement per cycle, x"),
+            "displacement_per_cycle_y": ("L", "steady displacement per cycle, y"),
+            "average_speed": ("L/s", "steady average speed"),
+            "status": ("1", "integrator status (0 ok, 1 too many steps, 2 step underflow)"),
+        },
+        compute=_magnetic,
+        int_outputs=("status",),
+    )
+
+
+# -- internally actuated gaits ---------------------------------------------------------------
+
+def _gait(v: dict) -> dict[str, Array]:
+    from ..bodies import get_swimmer
+    from ..fastrecon import ChainArrays, reconstruct_fourier
+    from ..gaits import get_gait
+
+    n = max(np.size(x) for x in v.values() if not isinstance(x, str))
+    num = {k: np.broadcast_to(np.asarray(x, dtype=float), (n,)) for k, x in v.items()
+           if not isinstance(x, str)}
+    keys = np.stack([num["link_length"], num["drag_ratio"]], axis=1)
+    uniq, ci = np.unique(keys, axis=0, return_inverse=True)
+    chains = [get_swimmer(v["swimmer"], link_length=float(L), drag_ratio=float(r),
+                          drag=v["drag"]) for L, r in uniq]
+    ca = ChainArrays.pack(chains)
+    if v["gait"] == "ellipse":
+        r1, r2, ang = num["radius_1"], num["radius_2"], num["angle"]
+        c, s = np.cos(ang), np.sin(ang)
+        off = np.stack([num["center_1"], num["center_2"]], axis=1)
+        cos = np.stack([r1 * c, r1 * s], axis=1)[:, :, None]
+        sin = np.stack([-r2 * s, r2 * c], axis=1)[:, :, None]
+    else:
+        g = get_gait(v["gait"])
+        sc = num["scale"][:, None, None]
+        off = np.broadcast_to(g.offset, (n, 2))
+        cos = sc * g.cos
+        sin = sc * g.sin
+    res = reconstruct_fourier(ca, ci.reshape(-1), off, cos, sin, num["period"],
+                              cycles=float(v["cycles"]),
+                              steps_per_cycle=int(v["steps_per_cycle"]))
+    L = num["link_length"]  # every preset's reference link has the swept link length
+    pos = res.final_position / L[:, None]
+    if ca.planar:
+        angle = np.abs(np.arctan2(res.g_final[:, 1, 0], res.g_final[:, 0, 0]))
+        pos = np.concatenate([pos, np.zeros((n, 1))], axis=1)
+    else:
+        tr = np.trace(res.g_final[:, :3, :3], axis1=1, axis2=2)
+        angle = np.arccos(np.clip((tr - 1) / 2, -1.0, 1.0))
+    return {
+        "x": pos[:, 0], "y": pos[:, 1], "z": pos[:, 2],
+        "rotation_angle": angle,
+        "displacement_body_lengths": np.linalg.norm(pos, axis=1),
+    }
+
+
+def _gait_model() -> Model:
+    from ..bodies import SWIMMERS
+    from ..gaits import NAMED_GAITS
+
+    return Model(
+        name="gait",
+        params={
+            "swimmer": Param("", "swimmer3d", kind="str", choices=tuple(SWIMMERS),
+                             sweepable=False),
+            "gait": Param("", "translation", kind="str",
+                          choices=(*NAMED_GAITS, "ellipse"), sweepable=False),
+            "drag": Param("", "rft", kind="str", choices=("rft", "thesis"), sweepable=False),
+            "link_length": Param("m", 1.0),
+            "drag_ratio": Param("1", 2.0, doc="c_n / c_t"),
+            "period": Param("s", 1.0),
+            "scale": Param("1", 1.0, doc="amplitude factor of a named gait"),
+            "center_1": Param("rad", 0.0, doc="ellipse centre, alpha_1"),
+            "center_2": Param("rad", 0.0, doc="ellipse centre, alpha_2"),
+            "radius_1": Param("rad", 0.5),
+            "radius_2": Param("rad", 0.5),
+            "angle": Param("rad", 0.0, doc="ellipse orientation"),
+            "cycles": Param("1", 1.0, sweepable=False),
+            "steps_per_cycle": Param("1", 100, kind="int", sweepable=False),
+        },
+        outputs={
+            "x": ("body lengths", "final position, x"),
+            "y": ("body lengths", "final position, y"),
+            "z": ("body lengths", "final position, z"),
+            "rotation_angle": ("rad", "net rotation angle"),
+            "displacement_body_lengths": ("body lengths", "net displacement"),
+        },
+        compute=_gait,
+    )
+
+
+MODELS: dict[str, Model] = {"magnetic": _magnetic_model(), "gait": _gait_model()}

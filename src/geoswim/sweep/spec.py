@@ -1,0 +1,159 @@
+"""Declarative sweep specifications (TOML or Python), validated by pydantic.
+
+A spec names a model, the parameters held fixed and the axes of the grid::
+
+    model = "magnetic"          # see geoswim.sweep.models.MODELS
+    chunk_size = 500            # points computed and written together
+
+    [fixed]
+    kappa = 0.01
+    input = "trans"
+
+    [axes.frequency]            # axes in order: the dims of the result
+    start = 1.0
+    stop = 100.0
+    num = 100                   # scale = "linear" (default) or "log"
+
+    [axes.ratio]
+    values = [0.5, 1.0, 2.0]
+
+The grid is the Cartesian product of the axes, in the order written.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import tomllib
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+from ..errors import GeoswimError
+from .models import MODELS
+
+__all__ = ["Axis", "SweepSpec", "load_spec"]
+
+
+class Axis(BaseModel):
+    """One grid axis: explicit ``values``, or ``num`` points from ``start`` to ``stop``."""
+
+    model_config = ConfigDict(extra="forbid")
+    values: list[float] | None = None
+    start: float | None = None
+    stop: float | None = None
+    num: int | None = None
+    scale: Literal["linear", "log"] = "linear"
+
+    @model_validator(mode="after")
+    def _one_form(self) -> Axis:
+        ranged = (self.start, self.stop, self.num)
+        if self.values is not None:
+            if any(v is not None for v in ranged):
+                raise ValueError("give either 'values' or 'start', 'stop', 'num', not both")
+            if len(self.values) == 0:
+                raise ValueError("empty range: 'values' has no entries")
+            if not all(math.isfinite(v) for v in self.values):
+                raise ValueError("values must be finite")
+            return self
+        if any(v is None for v in ranged):
+            raise ValueError("give 'values', or all of 'start', 'stop' and 'num'")
+        if self.num < 1:
+            raise ValueError(f"empty range: num = {self.num}; give num >= 1")
+        if not (math.isfinite(self.start) and math.isfinite(self.stop)):
+            raise ValueError("start and stop must be finite")
+        if self.num > 1 and self.start == self.stop:
+            raise ValueError("empty range: start == stop with num > 1")
+        if self.scale == "log" and (self.start <= 0 or self.stop <= 0):
+            raise ValueError("a log axis needs positive start and stop")
+        return self
+
+    def grid(self) -> np.ndarray:
+        """The axis's values as a float array."""
+        if self.values is not None:
+            return np.asarray(self.values, dtype=float)
+        if self.scale == "log":
+            return np.geomspace(self.start, self.stop, self.num)
+        return np.linspace(self.start, self.stop, self.num)
+
+
+class SweepSpec(BaseModel):
+    """A sweep: ``model``, grid ``axes`` (ordered), ``fixed`` parameters, ``chunk_size``."""
+
+    model_config = ConfigDict(extra="forbid")
+    model: str
+    axes: dict[str, Axis] = Field(min_length=1)
+    fixed: dict[str, float | int | str] = Field(default_factory=dict)
+    chunk_size: int = Field(default=1000, gt=0)
+
+    @model_validator(mode="after")
+    def _known_parameters(self) -> SweepSpec:
+        if self.model not in MODELS:
+            raise ValueError(f"unknown model {self.model!r}: choose one of {sorted(MODELS)}")
+        m = MODELS[self.model]
+        for name in [*self.axes, *self.fixed]:
+            if name not in m.params:
+                raise ValueError(f"unknown parameter {name!r} for model {self.model!r}: "
+                                 f"known parameters are {', '.join(m.params)}")
+        both = set(self.axes) & set(self.fixed)
+        if both:
+            raise ValueError(f"parameters {sorted(both)} are both fixed and swept")
+        m.check_axes(list(self.axes))
+        m.check_fixed(self.fixed)
+        return self
+
+    # -- derived -----------------------------------------------------------------------------
+    @property
+    def shape(self) -> tuple[int, ...]:
+        return tuple(a.grid().size for a in self.axes.values())
+
+    @property
+    def size(self) -> int:
+        return math.prod(self.shape)
+
+    def canonical(self) -> str:
+        """Canonical JSON (sorted keys, explicit defaults, axes as an ordered list of
+        ``[name, axis]`` pairs since their order makes the dims): equal specs give equal
+        text."""
+        d = self.model_dump(mode="json")
+        d["axes"] = [[k, v] for k, v in d["axes"].items()]
+        return json.dumps(d, sort_keys=True, separators=(",", ":"))
+
+    def to_json(self) -> str:
+        """JSON that :func:`spec_from_mapping` reads back into an equal spec (axis order
+        kept)."""
+        return self.model_dump_json()
+
+    def fingerprint(self) -> str:
+        """SHA-256 of :meth:`canonical`, stored with the results."""
+        return hashlib.sha256(self.canonical().encode()).hexdigest()
+
+
+def _describe(err: ValidationError, source: str) -> str:
+    e = err.errors()[0]
+    loc = ".".join(str(p) for p in e["loc"]) or "(top level)"
+    msg = e["msg"].removeprefix("Value error, ")
+    return f"{source}: {loc}: {msg}"
+
+
+def spec_from_mapping(data: dict, *, source: str = "sweep spec") -> SweepSpec:
+    """Validate a parsed mapping; errors name the source and the field."""
+    try:
+        return SweepSpec.model_validate(data)
+    except ValidationError as err:
+        raise GeoswimError(_describe(err, source)) from None
+
+
+def load_spec(path: str | Path) -> SweepSpec:
+    """Read and validate a sweep TOML file."""
+    path = Path(path)
+    try:
+        data = tomllib.loads(path.read_text())
+    except FileNotFoundError:
+        raise GeoswimError(f"sweep spec {path} does not exist") from None
+    except tomllib.TOMLDecodeError as err:
+        raise GeoswimError(f"{path}: not valid TOML: {err}") from None
+    return spec_from_mapping(data, source=str(path))
