@@ -1,0 +1,173 @@
+"""Report items of the magnetic-design analyses: Fig. 4.7-4.9 and the Sec. 4.4.1 optimum."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from .core import ItemResult, item
+
+
+def _save(fig, out: Path, name: str) -> str:
+    import matplotlib.pyplot as plt
+
+    fig.savefig(out / name, dpi=100, bbox_inches="tight")
+    plt.close(fig)
+    return name
+
+
+def _agg() -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+
+
+@item("fig4.7", "Fig. 4.7: perturbation theory against simulation")
+def fig4_7(out: Path, quick: bool) -> ItemResult:
+    _agg()
+    from ..magnetic.design.perturbation import expand, simulate_cycles, three_link
+    from ..magnetic.design.plot import plot_frequency
+
+    eps = 0.1
+    nd = three_link(2.0, 3.0)
+    ex = expand(nd)
+    om = np.geomspace(0.3, 100, 6 if quick else 24)
+    asym = np.array([ex.displacement_per_cycle(w, eps)[0] for w in om])
+    q0 = np.stack([np.r_[0.0, 0.0, eps * ex.first_order(w)[1]] for w in om])
+    Y = simulate_cycles([nd] * om.size, om, eps, 8 if quick else 25, q0=q0)
+    sim = Y[:, -1, 0] - Y[:, -2, 0]
+    rel = np.abs(asym - sim) / np.abs(sim)
+    fig, _ = plot_frequency(om, asym, sim, eps)
+    np.savetxt(out / "fig4_7.csv", np.c_[om, asym, sim], delimiter=",",
+               header="omega_Tm,asymptotic_L,simulated_L")
+    k = int(np.argmax(asym))
+    return ItemResult(
+        thesis="asymptotic displacement per cycle agrees very well with full simulation "
+               "across frequency (gamma=2, beta=3)",
+        geoswim=(f"eps={eps}: max relative error {rel.max():.2e} over omega T_m in "
+                 f"[0.3, 100]; peak {asym[k]:.3e} L/cycle near omega T_m = {om[k]:.3g}"),
+        difference="none qualitatively; the error is O(eps^2) relative (tested)",
+        explanation=("uses the corrected Eq. 4.17 (full quadratic form, theta2 term kept); "
+                     "the printed double sum over i != j would double the cross terms and "
+                     "overshoot by orders of magnitude"),
+        files=[_save(fig, out, "fig4_7.png"), "fig4_7.csv"],
+        data={"omega": om, "asymptotic": asym, "simulated": sim, "max_rel_error": rel.max()},
+    )
+
+
+@item("opt3link", "Sec. 4.4.1: optimal magnetisation ratios of the three-link swimmer")
+def opt3link(out: Path, quick: bool) -> ItemResult:
+    _agg()
+    from ..magnetic.design.optimize import DEFAULT_OMEGA, asymptotic_optimum, brute_force
+    from ..magnetic.design.plot import plot_landscape
+
+    w, eps = DEFAULT_OMEGA, 0.1
+    starts = (30.0,) if quick else (1.0, 10.0, 100.0)
+    opt = asymptotic_optimum(3, w, eps, starts=starts)
+    pr = asymptotic_optimum(3, w, eps, starts=starts, printed=True)
+    g = np.array([15.0, 30.0, 60.0]) if quick else np.linspace(10, 100, 10)
+    b = np.array([100.0]) if quick else np.linspace(10, 100, 10)
+    ds = brute_force(g, b, w, eps, cycles=3 if quick else 5)
+    fig, _ = plot_landscape(ds.displacement_per_cycle, opt.ratios)
+    ds.to_netcdf(out / "opt3link.nc", engine="h5netcdf")
+    a = ds.attrs
+    return ItemResult(
+        thesis="gamma = beta = 4.54 (fmincon on the asymptotic expression, D = [0, 100])",
+        geoswim=(f"omega T_m = {w:.3f}, eps = {eps}: asymptotic optimum gamma = "
+                 f"{opt.ratios[0]:.2f}, beta = {opt.ratios[1]:.2f}, "
+                 f"{opt.displacement_per_cycle:.4e} L/cycle; brute-force grid best gamma = "
+                 f"{a['best_gamma']:.0f}, beta = {a['best_beta']:.0f}, "
+                 f"{a['best_displacement']:.4e} L/cycle; Eq. 4.17 as printed: gamma = "
+                 f"{pr.ratios[0]:.2f}, beta = {pr.ratios[1]:.2f}"),
+        difference="4.54/4.54 not reproduced: beta sits on the upper bound 100 at every omega",
+        explanation=("at fixed m1 a stronger link 3 always helps (time rescaling: m -> lam m "
+                     "is omega -> omega/lam), so the optimum is on the boundary; an interior "
+                     "optimum needs a normalisation (fixed total moment or field) the thesis "
+                     "does not state, see docs/magnetic_design.md"),
+        files=[_save(fig, out, "opt3link.png"), "opt3link.nc"],
+        data={"asymptotic": opt.as_dict(), "printed_eq_4_17": pr.as_dict(), "grid": dict(a)},
+    )
+
+
+@item("fig4.8", "Fig. 4.8: curl J of the two-link swimmer with the limit cycle")
+def fig4_8(out: Path, quick: bool) -> ItemResult:
+    _agg()
+    from ..gaits import ellipse
+    from ..magnetic.design import decoupling as dc
+    from ..magnetic.design.optimize import DEFAULT_OMEGA
+    from ..magnetic.design.perturbation import simulate_cycles
+    from ..magnetic.design.plot import plot_curl
+    from ..magnetic.fields import Harmonic
+    from ..magnetic.integrate import integrate_batch
+
+    nd = dc.two_link()
+    ds = dc.curl_map(nd, 121 if quick else 301)
+    w = DEFAULT_OMEGA
+    T, M = 2 * math.pi / w, 128
+    Y = simulate_cycles(nd, w, 1.0, 30)[0]
+    seg = Harmonic(offset=(1, 0), amplitude=(0, 1), frequency=w / (2 * math.pi)).segments()
+    Lc, _, _ = integrate_batch(nd.packed(), seg, Y[-1], 30 * T + np.arange(M + 1) * T / M,
+                               t0=30 * T, method="DP5", rtol=1e-11, atol=1e-13)
+    cyc = Lc[0]
+    sim_lc = cyc[-1, :2] - cyc[0, :2]
+    area_lc = dc.area_integral(nd, dc.fourier_loop(cyc[:-1, 2:], T, order=40), 48, 512)
+    eq = ellipse((5 * math.pi / 4, 3 * math.pi / 4), (0.5, 0.25), angle=math.pi / 4)
+    area_eq = dc.area_integral(nd, eq)
+    eq_pts = eq.sample(200)
+    eq_pts = (eq_pts + math.pi) % (2 * math.pi) - math.pi
+    fig, _ = plot_curl(ds, {"u_trans limit cycle": (cyc[:-1, 2:], "w"),
+                            "Eq. 4.23 loop (wrapped)": (eq_pts, "k")})
+    ds.to_netcdf(out / "fig4_8.nc", engine="h5netcdf")
+    return ItemResult(
+        thesis=("the white u_trans limit cycle encloses net positive curl J_x and zero "
+                "curl J_y area: translation along X_w; Eq. 4.22 p(T) = -iint curl J"),
+        geoswim=(f"limit cycle (m = 0.5, 1; omega T_m = {w:.3f}): area integral "
+                 f"{area_lc[0]:.6e} L vs simulation {sim_lc[0]:.6e} L per cycle (y: "
+                 f"{area_lc[1]:.1e}); Eq. 4.23 loop: {area_eq[0]:.4e} L per cycle"),
+        difference=("agrees; the limit cycle runs clockwise, so the minus sign of Eq. 4.22 "
+                    "holds for it but not in general; the integrand is p', not p"),
+        explanation=("Delta p = oint J dtheta = + iint curl J over the counter-clockwise "
+                     "enclosed region (exact: p is a world-frame position); the limit cycle "
+                     "crosses theta1 = theta2 where H is singular but J stays bounded"),
+        files=[_save(fig, out, "fig4_8.png"), "fig4_8.nc"],
+        data={"limit_cycle_area": area_lc, "limit_cycle_sim": sim_lc, "eq423_area": area_eq},
+    )
+
+
+@item("fig4.9", "Fig. 4.9: inverse-designed field input")
+def fig4_9(out: Path, quick: bool) -> ItemResult:
+    _agg()
+    from ..gaits import ellipse
+    from ..magnetic.design.inverse import design_field, optimise_loop, simulate_design
+    from ..magnetic.design.plot import plot_inverse
+    from ..magnetic.model import MagneticChain
+
+    ch = MagneticChain(m_t=(0.5, 1.0))
+    eq = ellipse((5 * math.pi / 4, 3 * math.pi / 4), (0.5, 0.25), angle=math.pi / 4,
+                 period=1.0)
+    des = design_field(ch, eq)
+    cycles = 3 if quick else 10
+    t, Y = simulate_design(des, cycles)
+    d = (Y[-1, :2] - Y[0, :2]) / cycles
+    fig, _ = plot_inverse(t, Y, des.field(t))
+    data = {"displacement_per_cycle": d, "max_field": des.max_field,
+            "min_det_H": des.min_det_H, "min_distance_to_singular": des.min_distance}
+    extra = ""
+    if not quick:
+        g, D = optimise_loop(ch, period=1.0, max_field=des.max_field)
+        data["optimised_loop"] = {"offset": g.offset, "cos": g.cos, "sin": g.sin,
+                                  "displacement_per_cycle": D}
+        extra = (f"; optimised first-harmonic loop at the same max field: {D:.4f} L/cycle "
+                 f"({D / abs(d[0]):.2f}x)")
+    return ItemResult(
+        thesis="the field from Eq. 4.24 for the Eq. 4.23 loop translates the swimmer along X_w",
+        geoswim=(f"period 1 s: {d[0]:.4f} L/cycle along x ({d[1]:.1e} along y), max field "
+                 f"{des.max_field:.3f} T, min det H {des.min_det_H:.3f}{extra}"),
+        difference="translation along -X_w (the thesis states only 'along X_w')",
+        explanation=("Eq. 4.23 runs counter-clockwise over a region of negative curl J_x; "
+                     "the tracking is exact (angles return to theta_d to 1e-8)"),
+        files=[_save(fig, out, "fig4_9.png")],
+        data=data,
+    )
