@@ -72,7 +72,8 @@ def test_fingerprint_ignores_formatting_and_sees_changes(tmp_path):
     a = tmp_path / "a.toml"
     b = tmp_path / "b.toml"
     a.write_text('model = "gait"\n[axes.radius_1]\nvalues = [0.1, 0.2]\n')
-    b.write_text('# same sweep\nmodel="gait"\nchunk_size=1000\n[axes]\nradius_1 = {values=[0.1,0.2]}\n')
+    b.write_text('# same sweep\nmodel="gait"\nchunk_size=1000\n[axes]\n'
+                 'radius_1 = {values=[0.1,0.2]}\n')
     assert load_spec(a).fingerprint() == load_spec(b).fingerprint()
     c = spec_from_mapping({"model": "gait", "axes": {"radius_1": {"values": [0.1, 0.3]}}})
     assert c.fingerprint() != load_spec(a).fingerprint()
@@ -86,7 +87,7 @@ def test_store_of_another_spec_is_refused_and_kept(tmp_path):
     files = {p: p.read_bytes() for p in out.rglob("*") if p.is_file()}
     s2 = spec_from_mapping(_with(fixed={"swimmer": "purcell", "gait": "ellipse",
                                         "steps_per_cycle": 32}))
-    with pytest.raises(GeoswimError, match="different sweep spec.*fixed"):
+    with pytest.raises(GeoswimError, match=r"different sweep spec.*fixed"):
         run_sweep(s2, out, workers=1, progress=False)
     assert {p: p.read_bytes() for p in out.rglob("*") if p.is_file()} == files
     (tmp_path / "junk.zarr").mkdir()

@@ -107,7 +107,7 @@ def _magnetic(v: dict) -> dict[str, Array]:
         segs.append(fld.segments(Tm[i], float(num["amplitude"][i])))
     f = num["frequency"]
     C = num["cycles"]
-    if np.any(C < 1) or np.any(C != np.round(C)):
+    if np.any(C < 1) or np.any(np.round(C) != C):
         raise GeoswimError("cycles must be a whole number >= 1")
     tr = num["transient"]
     if np.any((tr < 0) | (tr >= 1)):
