@@ -1,0 +1,309 @@
+"""Benchmarks: geoswim's compiled kernels against what a researcher would otherwise write.
+
+Every case is measured in the same run against SciPy ``solve_ivp(method="DOP853")`` on a plain
+Python/NumPy right-hand side at the same tolerance, and both are compared with a tight
+reference, so that a fast but wrong answer cannot win (``max_error`` is geoswim's,
+``baseline_max_error`` SciPy's; states in units of ``L`` and radians).  Timings exclude the
+compile cost, which is reported separately (cold cache and cached, in fresh processes).
+
+Cases (``quick=True`` shrinks each for CI):
+
+* ``magnetic_single``: one two-link magneto-elastic trajectory (Table 4.1 spring, ``m_t = (1,
+  2)``, ``u_trans`` at 8 Hz, ``B0 = 1 T``), 100 cycles, rtol 1e-8 / atol 1e-10.  Reference:
+  SciPy DOP853 at rtol 1e-12 (quick: the compiled DP8 at rtol 1e-13).
+* ``magnetic_batch``: 100 frequencies (1-100 Hz) x 100 ratios ``m_t2/m_t1`` (0.1-10, log),
+  20 cycles, rtol 1e-6 / atol 1e-8, on all threads; the baseline is timed on a seeded sample
+  of 100 trajectories and extrapolated linearly; errors on that sample against the compiled
+  DP8 at rtol 1e-12.  The same batch on 1 and on 2 threads gives the scaling.
+* ``translation_3d``: the 3D swimmer's translation gait (Eq. 3.19-3.20), 200 cycles; geoswim's
+  Magnus-4 (200 steps per cycle) against ``solve_ivp`` on ``(R, p)`` with the NumPy local
+  connection, rtol 1e-8 / atol 1e-10; reference: Magnus-4 at 3200 steps per cycle (its error
+  is ~(1/16)^4 of the benchmarked one; the compiled connection and stepper equal the NumPy
+  ones to 1e-12, tests/test_fastrecon.py).
+* ``sweep_memory``: peak resident memory of a sweep of scalar outputs (``gait`` model, 10^6
+  points; quick 10^4) run by ``geoswim sweep`` in a child process, against that of a process
+  that only imports geoswim.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+from .errors import GeoswimError
+
+__all__ = ["CASES", "compile_cost", "run_all", "table"]
+
+
+def _best(fn: Callable[[], object], repeat: int) -> tuple[float, object]:
+    best, out = np.inf, None
+    for _ in range(repeat):
+        t = time.perf_counter()
+        out = fn()
+        best = min(best, time.perf_counter() - t)
+    return best, out
+
+
+def _case(name: str, fast_s: float, base_s: float, err: float, base_err: float, **extra) -> dict:
+    return {"name": name, "seconds": fast_s, "baseline_seconds": base_s,
+            "speedup": base_s / fast_s, "max_error": err, "baseline_max_error": base_err,
+            **extra}
+
+
+def _two_link(ratio: float, frequency: float):
+    from .magnetic import MagneticChain
+    from .magnetic.analysis import make_input
+
+    c = MagneticChain(m_t=(1.0, ratio), kappa=0.01)
+    return c, make_input("trans", 1.0, frequency)
+
+
+def _scipy_final(chain, field, t_end: float, rtol: float, atol: float) -> np.ndarray:
+    """The baseline: ``solve_ivp(DOP853)`` on the NumPy dynamics, dimensionless, final state."""
+    from scipy.integrate import solve_ivp
+
+    from .magnetic import dynamics
+
+    nd, Tm, B = chain.nondim(), chain.T_m, chain.field_scale
+
+    def rhs(t, q):
+        return dynamics.rates(nd, q, field(t * Tm) / B)
+
+    sol = solve_ivp(rhs, (0.0, t_end), np.zeros(chain.n_states), method="DOP853", rtol=rtol,
+                    atol=atol)
+    return sol.y[:, -1]
+
+
+def _compiled_final(chains, fields, t_end, rtol, atol) -> np.ndarray:
+    from .magnetic.integrate import integrate_batch
+
+    P = np.stack([c.nondim().packed() for c in chains])
+    segs = [f.segments(c.T_m, c.field_scale) for c, f in zip(chains, fields, strict=True)]
+    Y, status, _ = integrate_batch(P, segs, np.zeros((len(chains), 4)),
+                                   np.asarray(t_end, dtype=float).reshape(-1, 1), rtol=rtol,
+                                   atol=atol, method="DP8", n_links=2)
+    if np.any(status != 0):
+        raise RuntimeError(f"{int(np.sum(status != 0))} benchmark trajectories failed")
+    return Y[:, 0]
+
+
+def magnetic_single(quick: bool) -> dict:
+    cycles = 5 if quick else 100
+    rtol, atol = 1e-8, 1e-10
+    c, f = _two_link(2.0, 8.0)
+    t_end = cycles / 8.0 / c.T_m
+    _compiled_final([c], [f], t_end, rtol, atol)  # compile / load cache
+    fast_s, y = _best(lambda: _compiled_final([c], [f], t_end, rtol, atol)[0], 5)
+    base_s, yb = _best(lambda: _scipy_final(c, f, t_end, rtol, atol), 1)
+    if quick:
+        ref = _compiled_final([c], [f], t_end, 1e-13, 1e-15)[0]
+        ref_name = "compiled DP8 rtol 1e-13"
+    else:
+        ref = _scipy_final(c, f, t_end, 1e-12, 1e-14)
+        ref_name = "SciPy DOP853 rtol 1e-12"
+    return _case("magnetic_single", fast_s, base_s, float(np.abs(y - ref).max()),
+                 float(np.abs(yb - ref).max()), cycles=cycles, rtol=rtol, reference=ref_name)
+
+
+def magnetic_batch(quick: bool) -> dict:
+    import numba
+
+    n_f = n_r = 6 if quick else 100
+    n_sample = 3 if quick else 100
+    rtol, atol, cycles = 1e-6, 1e-8, 20
+    F, R = np.meshgrid(np.linspace(1, 100, n_f), np.geomspace(0.1, 10, n_r), indexing="ij")
+    F, R = F.ravel(), R.ravel()
+    rng = np.random.default_rng(2026)
+    order = rng.permutation(F.size)  # interleave cheap and costly trajectories across threads
+    F, R = F[order], R[order]
+    pairs = [_two_link(r, f) for f, r in zip(F, R, strict=True)]
+    chains = [p[0] for p in pairs]
+    fields = [p[1] for p in pairs]
+    t_end = np.array([cycles / f / c.T_m for f, c in zip(F, chains, strict=True)])
+    _compiled_final(chains[:2], fields[:2], t_end[:2], rtol, atol)
+    threads = numba.get_num_threads()
+    timings = {}
+    for nt in sorted({1, min(2, numba.config.NUMBA_NUM_THREADS), threads}):
+        numba.set_num_threads(nt)
+        timings[nt], Y = _best(lambda: _compiled_final(chains, fields, t_end, rtol, atol), 1)
+    numba.set_num_threads(threads)
+    sample = rng.choice(F.size, n_sample, replace=False)
+    t0 = time.perf_counter()
+    Yb = np.array([_scipy_final(chains[i], fields[i], t_end[i], rtol, atol) for i in sample])
+    base_s = (time.perf_counter() - t0) * F.size / n_sample
+    ref = _compiled_final([chains[i] for i in sample], [fields[i] for i in sample],
+                          t_end[sample], 1e-12, 1e-14)
+    fast_s = min(timings.values())
+    scaling = timings[1] / timings[2] if 2 in timings else None
+    return _case("magnetic_batch", fast_s, base_s, float(np.abs(Y[sample] - ref).max()),
+                 float(np.abs(Yb - ref).max()), trajectories=int(F.size), cycles=cycles,
+                 rtol=rtol, baseline_sample=n_sample, seconds_by_threads=timings,
+                 speedup_2_vs_1_threads=scaling,
+                 reference="compiled DP8 rtol 1e-12 on the baseline sample")
+
+
+def translation_3d(quick: bool) -> dict:
+    from scipy.integrate import solve_ivp
+
+    from .bodies import swimmer3d
+    from .connection import local_connection
+    from .fastrecon import reconstruct_batch
+    from .gaits import get_gait
+    from .lie import skew
+
+    cycles = 4 if quick else 200
+    chain, gait = swimmer3d(), get_gait("translation")
+    rtol, atol, spc = 1e-8, 1e-10, 200
+    reconstruct_batch(chain, gait, cycles=1, steps_per_cycle=8)
+
+    def fast():
+        return reconstruct_batch(chain, gait, cycles=cycles, steps_per_cycle=spc).g_final[0]
+
+    fast_s, g = _best(fast, 3)
+
+    def rhs(t, y):
+        R = y[:9].reshape(3, 3)
+        xi = -local_connection(chain, gait.alpha(t)) @ gait.alpha_dot(t)
+        return np.concatenate([(R @ skew(xi[3:])).ravel(), R @ xi[:3]])
+
+    def base():
+        y0 = np.concatenate([np.eye(3).ravel(), np.zeros(3)])
+        y = solve_ivp(rhs, (0.0, cycles * gait.period), y0, method="DOP853", rtol=rtol,
+                      atol=atol).y[:, -1]
+        out = np.eye(4)
+        out[:3, :3] = y[:9].reshape(3, 3)
+        out[:3, 3] = y[9:]
+        return out
+
+    base_s, gb = _best(base, 1)
+    ref = reconstruct_batch(chain, gait, cycles=cycles, steps_per_cycle=16 * spc).g_final[0]
+    return _case("translation_3d", fast_s, base_s, float(np.abs(g - ref).max()),
+                 float(np.abs(gb - ref).max()), cycles=cycles, steps_per_cycle=spc, rtol=rtol,
+                 reference=f"Magnus-4 at {16 * spc} steps per cycle")
+
+
+_MEMORY_SPEC = """
+model = "gait"
+chunk_size = {chunk}
+[fixed]
+swimmer = "purcell"
+gait = "ellipse"
+cycles = 1
+steps_per_cycle = 8
+[axes.radius_1]
+start = 0.05
+stop = 0.9
+num = {n}
+[axes.radius_2]
+start = 0.05
+stop = 0.9
+num = {n}
+[axes.center_1]
+start = -0.5
+stop = 0.5
+num = {n}
+"""
+
+
+def _child_peak_rss(code: str) -> tuple[float, float]:
+    """Run ``python -c code``; its wall time [s] and peak resident memory [MiB] (Linux)."""
+    t = time.perf_counter()
+    proc = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.DEVNULL)
+    _, status, usage = os.wait4(proc.pid, 0)
+    proc.returncode = os.waitstatus_to_exitcode(status)
+    if proc.returncode != 0:
+        raise RuntimeError(f"benchmark child failed with code {proc.returncode}")
+    return time.perf_counter() - t, usage.ru_maxrss / 1024
+
+
+def sweep_memory(quick: bool) -> dict:
+    n = 22 if quick else 100
+    with tempfile.TemporaryDirectory() as tmp:
+        spec = Path(tmp) / "spec.toml"
+        spec.write_text(_MEMORY_SPEC.format(n=n, chunk=10_000))
+        args = ["sweep", str(spec), "--out", str(Path(tmp) / "s.zarr"), "--workers", "1",
+                "--no-progress"]
+        code = f"from geoswim.cli import main; main({args!r})"
+        seconds, peak = _child_peak_rss(code)
+        _, idle = _child_peak_rss("import geoswim.sweep, geoswim.fastrecon, geoswim.cli")
+    points = n**3
+    return {"name": "sweep_memory", "points": points, "seconds": seconds,
+            "peak_rss_mib": peak, "import_only_rss_mib": idle,
+            "result_mib": points * 5 * 8 / 2**20}
+
+
+def compile_cost() -> dict:
+    """First-call cost of the kernels in fresh processes: with an empty numba cache (compile)
+    and again with the cache it left (load)."""
+    code = ("import time; t = time.perf_counter(); import numpy as np\n"
+            "from geoswim.bodies import swimmer3d\nfrom geoswim.gaits import get_gait\n"
+            "from geoswim.fastrecon import reconstruct_batch\n"
+            "from geoswim.bench import _two_link, _compiled_final\n"
+            "reconstruct_batch(swimmer3d(), get_gait('translation'), cycles=1)\n"
+            "c, f = _two_link(2.0, 8.0); _compiled_final([c], [f], 1.0, 1e-6, 1e-8)\n"
+            "print(time.perf_counter() - t)")
+    out = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        env = {**os.environ, "NUMBA_CACHE_DIR": tmp}
+        for key in ("cold_cache_seconds", "cached_seconds"):
+            res = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                                 text=True, check=True)
+            out[key] = float(res.stdout.strip().splitlines()[-1])
+    return out
+
+
+CASES = {"magnetic_single": magnetic_single, "magnetic_batch": magnetic_batch,
+         "translation_3d": translation_3d}
+
+
+def run_all(quick: bool = False, compile: bool = True, cases: list[str] | None = None,
+            memory: bool = True) -> dict:
+    """The ``cases`` (default all of :data:`CASES`), the sweep-memory case and the compile
+    cost; returns ``{"cases": [...], "sweep_memory": {...}, "compile": {...}, ...}``."""
+    names = cases or list(CASES)
+    unknown = [n for n in names if n not in CASES]
+    if unknown:
+        raise GeoswimError(f"unknown benchmark case(s) {unknown}: choose from {list(CASES)}")
+    result: dict = {"cases": [CASES[n](quick) for n in names], "quick": quick,
+                    "cpu_count": os.cpu_count()}
+    if memory:
+        result["sweep_memory"] = sweep_memory(quick)
+    if compile:
+        result["compile"] = compile_cost()
+    result["load_average"] = list(os.getloadavg())
+    result["peak_rss_mib"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    return result
+
+
+def table(result: dict) -> str:
+    """A Markdown table of the cases, then the memory and compile lines."""
+    lines = ["| case | geoswim [s] | SciPy [s] | speedup | geoswim error | SciPy error |",
+             "|---|---:|---:|---:|---:|---:|"]
+    for c in result["cases"]:
+        lines.append(f"| {c['name']} | {c['seconds']:.4g} | {c['baseline_seconds']:.4g} | "
+                     f"{c['speedup']:.0f}x | {c['max_error']:.2e} | "
+                     f"{c['baseline_max_error']:.2e} |")
+    for c in result["cases"]:
+        if c.get("speedup_2_vs_1_threads"):
+            lines.append(f"\n{c['name']}: 2 threads vs 1: {c['speedup_2_vs_1_threads']:.2f}x "
+                         f"({json.dumps(c['seconds_by_threads'])})")
+    m = result.get("sweep_memory")
+    if m:
+        lines.append(f"\nsweep of {m['points']:,} points: {m['seconds']:.1f} s, peak RSS "
+                     f"{m['peak_rss_mib']:.0f} MiB (import only "
+                     f"{m['import_only_rss_mib']:.0f} MiB; results {m['result_mib']:.0f} MiB)")
+    if "compile" in result:
+        cc = result["compile"]
+        lines.append(f"first call: {cc['cold_cache_seconds']:.1f} s with an empty numba cache, "
+                     f"{cc['cached_seconds']:.1f} s cached")
+    lines.append(f"load average during the run: {result['load_average']}")
+    return "\n".join(lines)
