@@ -70,8 +70,6 @@ ERRORS = {
                    ["'joints[0].axis'", "[0, 1]"]),
     "reference": ('kind = "swimmer"\nlengths = [1, 1]\nreference = 2\n[[joints]]\n',
                   ["'reference'", "= 2", "0..1"]),
-    "thesis unequal": ('kind = "swimmer"\nplanar = true\nlengths = [1, 2]\ndrag = "thesis"\n'
-                       "[[joints]]\n", ["'lengths'", "[1.0, 2.0]", "equal"]),
     "thesis axis": ('kind = "swimmer"\nlengths = [1, 1]\ndrag = "thesis"\n[[joints]]\n',
                     ["'link_axis'", "[1.0, 0.0, 0.0]", "[0.0, 1.0, 0.0]"]),
     "magnetic m_t missing": ('kind = "magnetic"\nkappa = 0.01\n', ["'m_t'", "missing"]),

@@ -67,12 +67,12 @@ def test_planar_block_and_thesis_preset():
     drag = RFTDrag(c_t=k_T)
     end = drag.resistance(L, (1, 0, 0), start=0.0, spatial=False)
     centre = drag.resistance(L, (1, 0, 0), spatial=False)
-    K = thesis_planar_K(k_T, L).resistance(L, (1, 0, 0), spatial=False)
+    K = thesis_planar_K(k_T).resistance(L, (1, 0, 0), spatial=False)
     np.testing.assert_allclose(np.diag(K), [k_T * L, 2 * k_T * L, 2 * k_T * L**3 / 3])
     np.testing.assert_allclose(K[2, 2], end[2, 2])
     np.testing.assert_allclose(centre[2, 2], 2 * k_T * L**3 / 12)
     assert end[1, 2] != 0  # RFT couples lateral motion and rotation about an end
-    S = thesis_spatial_K(k_T, k_T, L).resistance(L, (0, -1, 0))
+    S = thesis_spatial_K(k_T, k_T).resistance(L, (0, -1, 0))
     np.testing.assert_allclose(S[1, 1], k_T * L)
     with pytest.raises(GeoswimError):
         thesis_planar_K().resistance(1.0, (1, 0, 0), spatial=True)
@@ -107,3 +107,12 @@ def test_validation_and_defaults():
             RFTDrag(**bad)
     with pytest.raises(GeoswimError, match="length"):
         RFTDrag().resistance(0.0)
+
+
+def test_thesis_preset_scales_with_each_link_length():
+    """Unequal links each get the printed matrix at their own length."""
+    from geoswim.bodies import planar_chain
+
+    chain = planar_chain(3, [1.0, 2.0, 0.5], drag="thesis")
+    rot = chain.resistances[:, 5, 5]
+    np.testing.assert_allclose(rot, [2 / 3, 2 / 3 * 8, 2 / 3 / 8])

@@ -310,7 +310,7 @@ def _drag(drag: str | DragModel, drag_ratio: float, planar: bool, length: float)
     if drag == "thesis":
         if drag_ratio != 2.0:
             raise GeoswimError("the thesis's printed drag matrices assume c_n = 2 c_t")
-        return thesis_planar_K(length=length) if planar else thesis_spatial_K(length=length)
+        return thesis_planar_K() if planar else thesis_spatial_K()
     raise GeoswimError(f"unknown drag model {drag!r}: use 'rft' or 'thesis'")
 
 

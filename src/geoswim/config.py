@@ -379,17 +379,12 @@ def _build_swimmer(spec: SwimmerSpec, source: str, prefix: tuple, default_name: 
         if spec.drag_ratio != 2.0:
             raise _fail(source, at("drag_ratio"), spec.drag_ratio,
                         "drag = 'thesis' (the printed K matrices) assumes c_n/c_t = 2")
-        if len(set(spec.lengths)) != 1:
-            raise _fail(source, at("lengths"), spec.lengths,
-                        "drag = 'thesis' is one printed matrix for equal links: give equal "
-                        "lengths or use drag = 'rft'")
         want = (1.0, 0.0, 0.0) if planar else (0.0, 1.0, 0.0)
         if not np.allclose(np.abs(e), want):
             raise _fail(source, at("link_axis"), list(link_axis),
                         f"drag = 'thesis' is written for links along {list(want)} "
                         f"({'Eq. 2.4' if planar else 'Eq. 3.3'}): use that axis or drag = 'rft'")
-        L = spec.lengths[0]
-        drag = thesis_planar_K(length=L) if planar else thesis_spatial_K(length=L)
+        drag = thesis_planar_K() if planar else thesis_spatial_K()
     try:
         return LinkChain(
             lengths=tuple(spec.lengths),

@@ -15,8 +15,9 @@ This module gives
   the link's axis);
 * :func:`link_wrench_world`: the net force and torque on a planar link in the world frame
   (Eq. 2.18, 2.20, corrected, see ``docs/corrections.md``);
-* :class:`MatrixDrag` and the thesis presets :func:`thesis_planar_K` (Eq. 2.4) and
-  :func:`thesis_spatial_K` (Eq. 3.3): a fixed, printed resistance matrix used as is.
+* :class:`MatrixDrag`: a fixed resistance matrix used as is; :class:`ThesisDrag` and the
+  presets :func:`thesis_planar_K` (Eq. 2.4) and :func:`thesis_spatial_K` (Eq. 3.3): the
+  printed matrices, evaluated for each link's length.
 
 Sign convention: the *resistance* ``R`` is symmetric positive (semi)definite and the wrench
 the fluid exerts on the link is ``-R xi`` for the link's body twist ``xi``.
@@ -39,6 +40,7 @@ __all__ = [
     "DragModel",
     "MatrixDrag",
     "RFTDrag",
+    "ThesisDrag",
     "force_per_length",
     "link_wrench_world",
     "planar_indices",
@@ -196,40 +198,80 @@ class MatrixDrag:
 
 
 def _is_diagonal(M: Array) -> bool:
-    return bool(np.all(np.diag(np.diag(M)) == M))
+    return bool(np.all(M == np.diag(np.diag(M))))
 
 
-def thesis_planar_K(k_T: float = 1.0, length: float = 1.0) -> MatrixDrag:
-    """Eq. 2.4 as printed: ``K = diag(k_T L, 2 k_T L, 2/3 k_T L^3)``, link along x.
+@dataclass(frozen=True)
+class ThesisDrag:
+    """The thesis's printed drag matrices, evaluated for each link's own length.
 
+    ``planar=True``: Eq. 2.4, ``K = diag(k_T L, 2 k_T L, 2/3 k_T L^3)``, link along x.
     With ``c_t = k_T`` and ``c_n = 2 k_T`` the first two entries are RFT's at any point, but
     ``2/3 k_T L^3 = c_n L^3 / 3`` is the rotational drag about the link's *end*; about its
-    centre, where the thesis places the frame, RFT gives ``c_n L^3 / 12``.  The preset keeps the
-    printed value so that the thesis's numbers can be reproduced and compared.
+    centre, where the thesis places the frame, RFT gives ``c_n L^3 / 12``.
+
+    ``planar=False``: Eq. 3.3, ``diag(2k_T L, k_T L, 2k_T L, 2/3 k_R L^3, 1/3 k_R L^3,
+    2/3 k_R L^3)``, link along body y.  The bending entries are the drag about the link's end
+    when ``k_R = c_n / 2``; the roll entry ``1/3 k_R L^3`` has no RFT counterpart (RFT gives
+    roll ``c_r L``).  Neither matrix has translation-rotation coupling.
+
+    The printed values are kept so that the thesis's numbers can be reproduced and compared.
     """
-    L = length
-    return MatrixDrag(
-        matrix=tuple(map(tuple, np.diag([k_T * L, 2 * k_T * L, 2 / 3 * k_T * L**3]))),
-        axis=(1.0, 0.0, 0.0),
-        description="thesis Eq. 2.4 (rotational entry is the drag about the link's end)",
-    )
+
+    planar: bool
+    k_T: float = 1.0
+    k_R: float = 1.0
+
+    def __post_init__(self) -> None:
+        for name in ("k_T", "k_R"):
+            v = getattr(self, name)
+            if not (np.isfinite(v) and v > 0):
+                raise GeoswimError(f"drag coefficient {name} must be positive, got {v}")
+
+    @property
+    def description(self) -> str:
+        return ("thesis Eq. 2.4 (rotational entry is the drag about the link's end)"
+                if self.planar else
+                "thesis Eq. 3.3 (bending entries about the link's end, no coupling)")
+
+    def matrix(self, length: float) -> Array:
+        """The printed matrix for a link of this length."""
+        L, kT, kR = length, self.k_T, self.k_R
+        if self.planar:
+            return np.diag([kT * L, 2 * kT * L, 2 / 3 * kT * L**3])
+        return np.diag([2 * kT * L, kT * L, 2 * kT * L, 2 / 3 * kR * L**3, 1 / 3 * kR * L**3,
+                        2 / 3 * kR * L**3])
+
+    def resistance(
+        self, length: float, axis: ArrayLike = (1.0, 0.0, 0.0), *, start: float | None = None,
+        spatial: bool = True,
+    ) -> Array:
+        if not (np.isfinite(length) and length > 0):
+            raise GeoswimError(f"link length must be positive and finite, got {length}")
+        if start is not None:
+            raise GeoswimError("the thesis's matrices are used at the frame the thesis puts "
+                               "them at; integrate RFT (RFTDrag) for other frames")
+        if self.planar and spatial:
+            raise GeoswimError("a planar (3x3) drag preset cannot be used for a spatial chain")
+        own = (1.0, 0.0, 0.0) if self.planar else (0.0, 1.0, 0.0)
+        e = np.asarray(axis, float) / np.linalg.norm(axis)
+        # the printed matrices are diagonal, so the sense of the axis does not matter
+        if not np.isclose(abs(np.dot(e, own)), 1.0):
+            raise GeoswimError(f"this preset is written for links along {own}, got {axis}")
+        M = self.matrix(length)
+        if not spatial and M.shape == (6, 6):
+            return M[np.ix_(planar_indices, planar_indices)]
+        return M
 
 
-def thesis_spatial_K(k_T: float = 1.0, k_R: float = 1.0, length: float = 1.0) -> MatrixDrag:
-    """Eq. 3.3 as printed: ``diag(2k_T L, k_T L, 2k_T L, 2/3 k_R L^3, 1/3 k_R L^3, 2/3 k_R L^3)``.
+def thesis_planar_K(k_T: float = 1.0) -> ThesisDrag:
+    """Eq. 2.4 as printed (see :class:`ThesisDrag`)."""
+    return ThesisDrag(planar=True, k_T=k_T)
 
-    Each link's long axis is body y (the ``k_T L`` entry).  The bending entries are the drag
-    about the link's end when ``k_R = c_n / 2``; the roll entry ``1/3 k_R L^3`` has no RFT
-    counterpart (RFT gives roll ``c_r L``).  No translation-rotation coupling is included.
-    """
-    L = length
-    diag = [2 * k_T * L, k_T * L, 2 * k_T * L, 2 / 3 * k_R * L**3, 1 / 3 * k_R * L**3,
-            2 / 3 * k_R * L**3]
-    return MatrixDrag(
-        matrix=tuple(map(tuple, np.diag(diag))),
-        axis=(0.0, 1.0, 0.0),
-        description="thesis Eq. 3.3 (bending entries about the link's end, no coupling)",
-    )
+
+def thesis_spatial_K(k_T: float = 1.0, k_R: float = 1.0) -> ThesisDrag:
+    """Eq. 3.3 as printed (see :class:`ThesisDrag`), with ``k_R = k_T`` by default."""
+    return ThesisDrag(planar=False, k_T=k_T, k_R=k_R)
 
 
 def force_per_length(velocity: ArrayLike, tangent: ArrayLike, drag: RFTDrag) -> Array:
