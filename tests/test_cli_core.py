@@ -83,3 +83,20 @@ def test_gait_file_with_wrong_variable_count(capsys, tmp_path):
     code, _, err = run(capsys, "simulate", "purcell", "--gait-file", str(f))
     assert code == 2
     assert "3 shape variables" in err
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ("simulate", "purcell", "--gait-file", "examples/purcell_circle.toml", "--plot",
+         "/nonexistent/dir/t.png"),
+        ("curvature", "purcell", "--grid", "16", "--out", "/nonexistent/c.nc"),
+        ("curvature", "purcell", "--grid", "16", "--out", "c.txt"),
+        ("lab", "coils", "--workspace", "-1"),
+        ("lab", "servo", "--gait", "translation", "--out", "/nonexistent/s.csv"),
+    ],
+)
+def test_unwritable_or_invalid_outputs_fail_fast(capsys, args):
+    code, _, err = run(capsys, *args)
+    assert code == 2
+    assert err.startswith("geoswim: error:")

@@ -8,6 +8,7 @@ configuration file that fails validation) ends in a one-line message and exit co
 from __future__ import annotations
 
 import importlib
+import os
 import sys
 
 import click
@@ -48,6 +49,7 @@ for _name in _PLUGINS:
 
 def main(argv: list[str] | None = None) -> None:
     """Entry point of the ``geoswim`` script."""
+    os.environ.setdefault("MPLBACKEND", "Agg")  # the command line draws to files only
     try:
         rv = app(args=argv, standalone_mode=False)
     except click.exceptions.ClickException as exc:
@@ -58,5 +60,8 @@ def main(argv: list[str] | None = None) -> None:
         sys.exit(130)
     except GeoswimError as exc:
         print(f"geoswim: error: {exc}", file=sys.stderr)
+        sys.exit(2)
+    except OSError as exc:  # an output file that cannot be written, an input that is gone
+        print(f"geoswim: error: {exc.filename or ''}: {exc.strerror or exc}", file=sys.stderr)
         sys.exit(2)
     sys.exit(rv if isinstance(rv, int) else 0)

@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import typer
 
-from ._common import emit_json
+from ._common import emit_json, output_path
 
 __all__ = ["register"]
 
@@ -42,5 +42,6 @@ def register(app: typer.Typer, magnetic_app: typer.Typer) -> None:
         from ..animate import animate
         from ..config import run_config
 
+        output_path("--out", out, (".gif", ".mp4"))
         path = animate(run_config(config), out, frames=frames, fps=fps)
         print(f"wrote {path}")

@@ -4,12 +4,13 @@ from __future__ import annotations
 
 import json
 import math
+from pathlib import Path
 from typing import Any
 
 from ..errors import GeoswimError
 from ..jsonio import to_jsonable
 
-__all__ = ["emit_json", "finite", "to_jsonable"]
+__all__ = ["emit_json", "finite", "output_path", "save_figure", "to_jsonable"]
 
 
 def emit_json(obj: Any) -> None:
@@ -22,3 +23,25 @@ def finite(name: str, *values: float) -> None:
     for v in values:
         if not math.isfinite(v):
             raise GeoswimError(f"{name} must be finite, got {v}")
+
+
+def output_path(option: str, path: Path | None, suffixes: tuple[str, ...] = ()) -> Path | None:
+    """Check an output path before any computation: its folder exists and its suffix fits."""
+    if path is None:
+        return None
+    path = Path(path)
+    if suffixes and path.suffix.lower() not in suffixes:
+        raise GeoswimError(f"{option} {path}: expected a file ending in {' or '.join(suffixes)}")
+    parent = path.parent if str(path.parent) else Path(".")
+    if not parent.is_dir():
+        raise GeoswimError(f"{option} {path}: folder {parent} does not exist")
+    return path
+
+
+def save_figure(fig_or_ax: Any, path: Path, dpi: int = 120) -> None:
+    """Save a matplotlib Figure (or the Figure of an Axes) and close it."""
+    import matplotlib.pyplot as plt
+
+    fig = getattr(fig_or_ax, "figure", fig_or_ax)
+    fig.savefig(path, dpi=dpi, bbox_inches="tight")
+    plt.close(fig)

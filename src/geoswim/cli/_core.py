@@ -12,9 +12,9 @@ from ..connection import local_connection
 from ..errors import GeoswimError
 from ..gaits import FourierGait, get_gait, load_gait
 from ..simulate import simulate
-from ._common import emit_json, finite
+from ._common import emit_json, finite, output_path, save_figure
 
-__all__ = ["load_swimmer", "register", "resolve_gait"]
+__all__ = ["DRAG", "LINK", "RATIO", "SWIMMER", "load_swimmer", "register", "resolve_gait"]
 
 
 def load_swimmer(name: str, link_length: float = 1.0, drag_ratio: float = 2.0,
@@ -44,20 +44,20 @@ def resolve_gait(chain: LinkChain, gait: str | None, gait_file: Path | None) -> 
     return g
 
 
-_SWIMMER = typer.Argument(..., help="swimmer preset: purcell or swimmer3d")
-_LINK = typer.Option(1.0, "--link-length", help="link length L [m]")
-_RATIO = typer.Option(2.0, "--drag-ratio", help="c_n / c_t")
-_DRAG = typer.Option("rft", "--drag", help="'rft' (derived) or 'thesis' (printed K matrices)")
+SWIMMER = typer.Argument(..., help="swimmer preset: purcell or swimmer3d")
+LINK = typer.Option(1.0, "--link-length", help="link length L [m]")
+RATIO = typer.Option(2.0, "--drag-ratio", help="c_n / c_t")
+DRAG = typer.Option("rft", "--drag", help="'rft' (derived) or 'thesis' (printed K matrices)")
 
 
 def register(app: typer.Typer, magnetic_app: typer.Typer) -> None:
     @app.command("connection")
     def connection_cmd(
-        swimmer: str = _SWIMMER,
+        swimmer: str = SWIMMER,
         alpha: tuple[float, float] = typer.Option(..., "--alpha", help="shape (alpha_1, alpha_2)"),
-        link_length: float = _LINK,
-        drag_ratio: float = _RATIO,
-        drag: str = _DRAG,
+        link_length: float = LINK,
+        drag_ratio: float = RATIO,
+        drag: str = DRAG,
         json_out: bool = typer.Option(False, "--json", help="print JSON"),
     ) -> None:
         """Print the local connection A(alpha), with xi = -A(alpha) alpha_dot."""
@@ -75,13 +75,13 @@ def register(app: typer.Typer, magnetic_app: typer.Typer) -> None:
 
     @app.command("simulate")
     def simulate_cmd(
-        swimmer: str = _SWIMMER,
+        swimmer: str = SWIMMER,
         gait: str | None = typer.Option(None, "--gait", help="named gait, e.g. translation"),
         gait_file: Path | None = typer.Option(None, "--gait-file", help="gait TOML file"),
         cycles: float = typer.Option(1.0, "--cycles", help="number of gait cycles"),
-        link_length: float = _LINK,
-        drag_ratio: float = _RATIO,
-        drag: str = _DRAG,
+        link_length: float = LINK,
+        drag_ratio: float = RATIO,
+        drag: str = DRAG,
         steps_per_cycle: int = typer.Option(100, "--steps-per-cycle"),
         plot: Path | None = typer.Option(None, "--plot", help="write the trajectory figure"),
         json_out: bool = typer.Option(False, "--json", help="print JSON"),
@@ -89,14 +89,11 @@ def register(app: typer.Typer, magnetic_app: typer.Typer) -> None:
         """Reconstruct the motion for a gait, starting at the identity."""
         chain = load_swimmer(swimmer, link_length, drag_ratio, drag)
         finite("--cycles", cycles)
+        output_path("--plot", plot, (".png", ".pdf", ".svg"))
         g = resolve_gait(chain, gait, gait_file)
         traj = simulate(chain, g, cycles=cycles, steps_per_cycle=steps_per_cycle)
         if plot is not None:
-            import matplotlib
-
-            matplotlib.use("Agg")
-            ax = traj.plot()
-            ax.figure.savefig(plot, dpi=120, bbox_inches="tight")
+            save_figure(traj.plot(), plot)
         out = traj.summary()
         if json_out:
             emit_json(out)

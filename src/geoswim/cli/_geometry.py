@@ -7,58 +7,52 @@ from pathlib import Path
 import typer
 
 from ..errors import GeoswimError
-from ._common import emit_json
-from ._core import load_swimmer, resolve_gait
+from ._common import emit_json, output_path, save_figure
+from ._core import DRAG, LINK, RATIO, SWIMMER, load_swimmer, resolve_gait
 
 __all__ = ["register"]
 
-_SWIMMER = typer.Argument(..., help="swimmer preset: purcell or swimmer3d")
-
-
-def _write_nc(ds, out: Path) -> None:
-    if out.suffix != ".nc":
-        raise GeoswimError(f"--out must name a netCDF file ending in .nc, got {out}")
-    ds.to_netcdf(out)
+_NC = (".nc",)
+_FIG = (".png", ".pdf", ".svg")
 
 
 def register(app: typer.Typer, magnetic_app: typer.Typer) -> None:
     @app.command("curvature")
     def curvature_cmd(
-        swimmer: str = _SWIMMER,
+        swimmer: str = SWIMMER,
         grid: int = typer.Option(61, "--grid", help="grid points per shape axis"),
         form: str = typer.Option("lie", "--form", help="'curl' (Eq. 3.18) or 'lie' "
                                  "(curl A - [A1, A2])"),
         out: Path = typer.Option(..., "--out", help="netCDF file for the Dataset"),
         plot: Path | None = typer.Option(None, "--plot", help="write heat maps (PNG)"),
+        link_length: float = LINK,
+        drag_ratio: float = RATIO,
+        drag: str = DRAG,
     ) -> None:
         """Constraint curvature over the shape domain, as an xarray Dataset."""
         from ..geometry import curvature_grid
 
-        chain = load_swimmer(swimmer)
+        output_path("--out", out, _NC)
+        output_path("--plot", plot, _FIG)
+        chain = load_swimmer(swimmer, link_length, drag_ratio, drag)
         if grid < 8:
             raise GeoswimError(f"--grid {grid} is too coarse to show the curvature: use >= 8")
         ds = curvature_grid(chain, grid, form=form)
-        _write_nc(ds, out)
+        ds.to_netcdf(out)
         if plot is not None:
-            import matplotlib
-
-            matplotlib.use("Agg")
-            import matplotlib.pyplot as plt
-
             from ..geometry.plot import plot_curvature
 
-            fig = plot_curvature(ds)
-            fig.savefig(plot, dpi=110, bbox_inches="tight")
-            plt.close(fig)
+            save_figure(plot_curvature(ds), plot, dpi=110)
         print(f"wrote {out} ({form} curvature of {chain.name} on a {grid} x {grid} grid)")
 
     @app.command("bvi")
     def bvi_cmd(
-        swimmer: str = _SWIMMER,
+        swimmer: str = SWIMMER,
         gait: str | None = typer.Option(None, "--gait", help="named gait, e.g. translation"),
         gait_file: Path | None = typer.Option(None, "--gait-file", help="gait TOML file"),
-        link_length: float = typer.Option(1.0, "--link-length", help="link length L [m]"),
-        drag_ratio: float = typer.Option(2.0, "--drag-ratio", help="c_n / c_t"),
+        link_length: float = LINK,
+        drag_ratio: float = RATIO,
+        drag: str = DRAG,
         json_out: bool = typer.Option(False, "--json", help="print JSON"),
     ) -> None:
         """Body-velocity integrals of one gait cycle against the simulated net motion.
@@ -70,7 +64,7 @@ def register(app: typer.Typer, magnetic_app: typer.Typer) -> None:
         from ..connection import row_labels
         from ..geometry import body_velocity_integrals
 
-        chain = load_swimmer(swimmer, link_length, drag_ratio)
+        chain = load_swimmer(swimmer, link_length, drag_ratio, drag)
         g = resolve_gait(chain, gait, gait_file)
         res = body_velocity_integrals(chain, g)
         if json_out:
@@ -83,22 +77,26 @@ def register(app: typer.Typer, magnetic_app: typer.Typer) -> None:
 
     @app.command("controllability")
     def controllability_cmd(
-        swimmer: str = _SWIMMER,
+        swimmer: str = SWIMMER,
         grid: int = typer.Option(128, "--grid", help="grid points per shape axis over D"),
         form: str = typer.Option("odometry", "--form",
                                  help="'odometry' (thesis, fibre R^n) or 'group' (SE(n))"),
         out: Path | None = typer.Option(None, "--out", help="netCDF file for the maps"),
+        link_length: float = LINK,
+        drag_ratio: float = RATIO,
+        drag: str = DRAG,
         json_out: bool = typer.Option(False, "--json", help="print JSON"),
     ) -> None:
         """Smallest singular value of [g1..g6] (Eq. 3.14-3.15) over the shape domain."""
         from ..geometry import sigma_min_grid
 
-        chain = load_swimmer(swimmer)
+        output_path("--out", out, _NC)
+        chain = load_swimmer(swimmer, link_length, drag_ratio, drag)
         if grid < 8:
             raise GeoswimError(f"--grid {grid} is too coarse: use at least 8")
         res = sigma_min_grid(chain, grid, form=form)
         if out is not None:
-            _write_nc(res.dataset, out)
+            res.dataset.to_netcdf(out)
         summary = res.summary()
         if json_out:
             emit_json(summary)

@@ -8,7 +8,7 @@ import numpy as np
 import typer
 
 from ..errors import GeoswimError
-from ._common import emit_json, finite
+from ._common import emit_json, finite, output_path
 from ._core import load_swimmer, resolve_gait
 
 __all__ = ["register"]
@@ -31,6 +31,10 @@ def coils_cmd(
     from ..lab import CoilSystem, HelmholtzPair
 
     finite("--field-gauss", *field_gauss)
+    finite("--workspace", workspace)
+    if not 0 < workspace < min(radius, radius_y):
+        raise GeoswimError(f"--workspace {workspace} m must be positive and inside the coils "
+                           f"(radius < {min(radius, radius_y)} m)")
     coils = CoilSystem(HelmholtzPair(radius, turns, "x"), HelmholtzPair(radius_y, turns, "y"))
     B = np.asarray(field_gauss) * 1e-4
     out = {"calibration_T_per_A": coils.calibration_matrix(),
@@ -66,6 +70,7 @@ def servo_cmd(
     """Export a gait of the 3D swimmer robot as servo angles, pulses and sinusoid settings."""
     from ..lab import servo_program
 
+    output_path("--out", out, (".csv",))
     chain = load_swimmer("swimmer3d")
     prog = servo_program(chain, resolve_gait(chain, gait, gait_file), cycles=cycles, rate=rate)
     if out is not None:

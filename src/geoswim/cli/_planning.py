@@ -9,7 +9,7 @@ import typer
 
 from ..errors import GeoswimError
 from ..lie import SO3
-from ._common import emit_json, finite
+from ._common import emit_json, finite, output_path, save_figure
 
 __all__ = ["register"]
 
@@ -34,11 +34,12 @@ def register(app: typer.Typer, magnetic_app: typer.Typer) -> None:
 
         finite("--target", *target)
         _positive("--tolerance", tolerance)
+        output_path("--plot", plot, (".png", ".pdf", ".svg"))
         lib = default_library()
         res = point_and_shoot(lib, np.array(target) * lib.chain.body_length,
                               tolerance=tolerance)
         if plot is not None:
-            _save(res.plot(), plot)
+            save_figure(res.plot(), plot)
         out = res.as_dict()
         if json_out:
             emit_json(out)
@@ -73,13 +74,3 @@ def register(app: typer.Typer, magnetic_app: typer.Typer) -> None:
 def _print_plan(plan: list[dict]) -> None:
     for s in plan:
         print(f"{s['primitive']:<28s} cycles {s['cycles']:<12.6g} scale {s['scale']:.4f}")
-
-
-def _save(ax, path: Path) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    ax.figure.savefig(path, dpi=120, bbox_inches="tight")
-    plt.close(ax.figure)
