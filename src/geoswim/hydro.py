@@ -198,7 +198,7 @@ class MatrixDrag:
 
 
 def _is_diagonal(M: Array) -> bool:
-    return bool(np.all(M == np.diag(np.diag(M))))
+    return not np.any(M - np.diag(np.diagonal(M)))
 
 
 @dataclass(frozen=True)
