@@ -87,3 +87,19 @@ def test_refusals():
         area_integral(chain, wiggly, n_t=32)
     with pytest.raises(GeoswimError, match="BVIs need 2"):
         line_integral(chain, FourierGait(np.zeros(3), np.zeros((3, 1)), np.zeros((3, 1))))
+
+
+def test_reciprocal_gait_has_zero_body_velocity_integrals():
+    """Scallop theorem in BVI form: a gait retracing a segment encloses no area, so every
+    integral vanishes (and the quadrature check must not refuse it)."""
+    import numpy as np
+
+    from geoswim.bodies import purcell
+    from geoswim.gaits import FourierGait
+    from geoswim.geometry import body_velocity_integrals
+
+    gait = FourierGait(np.array([0.2, -0.1]), np.array([[0.6, 0.2], [0.3, 0.1]]),
+                       np.array([[0.2, 0.0], [0.1, 0.0]]), 1.0, "segment")
+    res = body_velocity_integrals(purcell(), gait)
+    for v in res.as_dict().values():
+        np.testing.assert_allclose(v, 0.0, atol=1e-9)

@@ -73,13 +73,21 @@ def _area(f: Callable[[Array], Array], gait: FourierGait, n_t: int, n_s: int) ->
     return np.einsum("ti,t->i", F, da2) * gait.period / n_t
 
 
+def _stroke(chain: LinkChain, gait: FourierGait, n_t: int) -> float:
+    """``int |A alpha_dot| dt``: the size of the body motion a cycle stirs up, the scale
+    below which differences of the integrals are noise (a reciprocal gait has BVIs of 0)."""
+    t = gait.period * np.arange(n_t) / n_t
+    A = local_connection(chain, gait.alpha(t))
+    return float(np.abs(np.einsum("tij,tj->ti", A, gait.alpha_dot(t))).sum() * gait.period / n_t)
+
+
 def _resolved(compute: Callable[[int, int], Array], n_t: int, n_s: int, rtol: float,
-              what: str) -> Array:
+              what: str, floor: float) -> Array:
     if n_t < 8 or n_s < 4:
         raise GeoswimError(f"{what}: need at least 8 time and 4 segment nodes")
     full = compute(n_t, n_s)
     half = compute(n_t // 2, max(4, n_s // 2))
-    scale = max(np.abs(full).max(), 1e-300)
+    scale = max(np.abs(full).max(), floor, 1e-300)
     if np.abs(full - half).max() > rtol * scale:
         raise GeoswimError(
             f"{what}: quadrature with {n_t} x {n_s} nodes does not resolve this gait "
@@ -95,7 +103,8 @@ def line_integral(chain: LinkChain, gait: FourierGait, *, n_t: int | None = None
     shape (group_dim,).  Note the sign: the raw odometry is minus this."""
     _check(chain, gait)
     n_t = _default_nt(gait) if n_t is None else n_t
-    return _resolved(lambda nt, _: _line(chain, gait, nt), n_t, 8, rtol, "line integral")
+    return _resolved(lambda nt, _: _line(chain, gait, nt), n_t, 8, rtol, "line integral",
+                     _stroke(chain, gait, n_t))
 
 
 def area_integral(chain: LinkChain, gait: FourierGait, form: str = "curl", *,
@@ -110,7 +119,7 @@ def area_integral(chain: LinkChain, gait: FourierGait, form: str = "curl", *,
         return curvature(chain, pts, form)
 
     return _resolved(lambda nt, ns: _area(f, gait, nt, ns), n_t, n_s, rtol,
-                     f"area integral of the {form} curvature")
+                     f"area integral of the {form} curvature", _stroke(chain, gait, n_t))
 
 
 def net_displacement(chain: LinkChain, gait: FourierGait, *, steps_per_cycle: int = 400
@@ -156,7 +165,7 @@ def body_velocity_integrals(chain: LinkChain, gait: FourierGait, *, n_t: int | N
         return np.concatenate([curl_connection(chain, pts), lie_bracket(chain, pts)], -1)
 
     both = _resolved(lambda nt, ns: _area(f, gait, nt, ns), n_t, n_s, 1e-8,
-                     "area integral of the curvature")
+                     "area integral of the curvature", _stroke(chain, gait, n_t))
     curl, br = -both[:m], -both[m:]
     line = -line_integral(chain, gait, n_t=n_t)
     if simulate_motion:

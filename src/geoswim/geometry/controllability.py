@@ -175,7 +175,7 @@ class ControllabilityResult:
                 "small_fraction": float(np.mean(s < 1e-2 * np.median(s)))}
 
 
-def sigma_min_grid(chain: LinkChain, n: int = 64, *, form: str = "odometry",
+def sigma_min_grid(chain: LinkChain, n: int = 128, *, form: str = "odometry",
                    rtol: float = 1e-6) -> ControllabilityResult:
     """``sigma_min(C(alpha))`` over the ``n`` x ``n`` grid on ``D`` for every entry of
     :data:`CHOICES` (``thesis`` is Eq. 3.14-3.15; for planar chains the first three fields of

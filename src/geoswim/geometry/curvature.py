@@ -4,7 +4,7 @@ Sign convention (derived in ``docs/geometry.md``).  With ``xi = -A(alpha) alpha_
 ``g' = g hat(xi)`` (right multiplication), the Magnus expansion of a loop ``gamma`` of size
 ``eps`` gives
 
-    log g(T) = -oint_gamma A dalpha + 1/2 int int_{s<t} [A alpha_dot(t), A alpha_dot(s)] + O(eps^3)
+    log g(T) = -oint_gamma A dalpha + 1/2 int int_{s<t} [A alpha_dot(s), A alpha_dot(t)] + O(eps^3)
              = -iint_S (curl A - [A_1, A_2]) dalpha_1 dalpha_2 + O(eps^3),
 
 where ``S`` is the signed (winding-number weighted) region enclosed by ``gamma``,
