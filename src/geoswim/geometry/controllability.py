@@ -110,7 +110,7 @@ def controllability_fields(chain: LinkChain, n: int, *, form: str = "odometry",
         raise GeoswimError(
             f"a {n} x {n} grid is too coarse to resolve the connection's derivatives "
             f"(spectral vs exact differ by {err:.1e} relative, tolerance {rtol:.0e}): use "
-            f"--grid {2 * n} or more"
+            f"n = {2 * n} or more (--grid on the command line)"
         )
     eps = 1.0 if form == "group" else 0.0
     shape_part = {"g1": np.array([1.0, 0.0]), "g2": np.array([0.0, 1.0])}

@@ -93,12 +93,18 @@ class CoilSystem:
     x_pair: HelmholtzPair = field(default_factory=lambda: HelmholtzPair(axis="x"))
     y_pair: HelmholtzPair = field(default_factory=lambda: HelmholtzPair(radius=0.12, axis="y"))
 
+    def __post_init__(self) -> None:
+        # magpylib objects and the centre calibration are built once, not per evaluation
+        object.__setattr__(self, "_sources", (self.x_pair.sources(1.0),
+                                              self.y_pair.sources(1.0)))
+        object.__setattr__(self, "_K", self._unit_fields(np.zeros(3))[:2, :])
+
     def _unit_fields(self, points: Array) -> Array:
         """Field of each pair at unit current, shape (..., 3, 2) (columns: x pair, y pair)."""
         pts = np.asarray(points, dtype=float)
         flat = pts.reshape(-1, 3)
-        cols = [np.asarray(p.sources(1.0).getB(flat)).reshape(-1, 3)
-                for p in (self.x_pair, self.y_pair)]
+        cols = [np.asarray(src.getB(flat)).reshape(-1, 3)
+                for src in self._sources]  # type: ignore[attr-defined]
         return np.stack(cols, axis=-1).reshape(*pts.shape[:-1], 3, 2)
 
     def B(self, points: ArrayLike, currents: ArrayLike) -> Array:
@@ -116,7 +122,7 @@ class CoilSystem:
         Bxy = np.asarray(field_xy, dtype=float)
         if not np.all(np.isfinite(Bxy)):
             raise GeoswimError("the requested field must be finite")
-        return np.linalg.solve(self.calibration_matrix(), Bxy[..., None])[..., 0]
+        return np.linalg.solve(self._K, Bxy[..., None])[..., 0]  # type: ignore[attr-defined]
 
     def uniformity(self, radius: float, *, n: int = 25) -> float:
         """Largest relative deviation of ``B`` from its centre value over a disk of ``radius``
@@ -170,14 +176,11 @@ class CoilField:
         return self.coils.B(self._planar(x), self._currents(t))[..., :2]
 
     def gradient(self, x: ArrayLike, t: float) -> Array:
-        """Jacobian ``dB_k/dx_j`` (..., 2, 2) [T/m] in the plane."""
+        """Jacobian ``dB_k/dx_j`` (..., 2, 2) [T/m] in the plane (one field evaluation of
+        the four shifted points of every position)."""
         x = np.asarray(x, dtype=float)
-        I = self._currents(t)
         h = self._h()
-        cols = []
-        for j in range(2):
-            dx = np.zeros(2)
-            dx[j] = h
-            cols.append((self.coils.B(self._planar(x + dx), I)[..., :2]
-                         - self.coils.B(self._planar(x - dx), I)[..., :2]) / (2 * h))
-        return np.stack(cols, axis=-1)
+        shifts = np.array([[h, 0.0], [-h, 0.0], [0.0, h], [0.0, -h]])
+        B = self.coils.B(self._planar(x[..., None, :] + shifts), self._currents(t))[..., :2]
+        return np.stack([(B[..., 0, :] - B[..., 1, :]) / (2 * h),
+                         (B[..., 2, :] - B[..., 3, :]) / (2 * h)], axis=-1)
