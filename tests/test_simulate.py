@@ -95,3 +95,45 @@ def test_input_validation():
         simulate(purcell(), circle((0, 0), 0.5), cycles=0)
     with pytest.raises(GeoswimError, match="rotation"):
         simulate(purcell(), circle((0, 0), 0.5), g0=np.diag([2.0, 1.0, 1.0]))
+
+
+def test_agrees_with_an_independent_integrator():
+    """Magnus-4 against SciPy's DOP853 on g' = g hat(xi) written as 12 ODEs (R, p)."""
+    from scipy.integrate import solve_ivp
+
+    from geoswim.simulate import body_velocity
+
+    chain, gait = swimmer3d(), get_gait("translation")
+
+    def rhs(t, y):
+        R = y[:9].reshape(3, 3)
+        xi = body_velocity(chain, gait, t)
+        return np.concatenate([(R @ SE3.hat(xi)[:3, :3]).ravel(), R @ xi[:3]])
+
+    sol = solve_ivp(rhs, (0, 2), np.concatenate([np.eye(3).ravel(), np.zeros(3)]),
+                    method="DOP853", rtol=1e-11, atol=1e-12)
+    g = simulate(chain, gait, cycles=2, steps_per_cycle=200).g[-1]
+    np.testing.assert_allclose(g[:3, :3], sol.y[:9, -1].reshape(3, 3), atol=1e-8)
+    np.testing.assert_allclose(g[:3, 3], sol.y[9:, -1], atol=1e-8)
+
+
+@pytest.mark.parametrize("cycles", [7, 6.3])
+def test_long_runs_reuse_steps_and_save_sparsely(cycles):
+    """Reusing one period of step maps (whole cycles) or chunking (fractional cycles) gives
+    the poses of the plain algorithm (every step evaluated, multiplied in order), and
+    save_every keeps every k-th of them."""
+    from geoswim.simulate import GAUSS_NODES, body_velocity, magnus_steps
+
+    chain, gait = purcell(), circle((0.2, -0.1), 0.7)
+    n = round(cycles * 60)
+    h = cycles * gait.period / n
+    steps = magnus_steps(SE2, body_velocity(chain, gait, h * np.arange(n)[:, None]
+                                            + h * GAUSS_NODES), h)
+    plain = [np.eye(3)]
+    for s in steps:
+        plain.append(plain[-1] @ s)
+    sparse = simulate(chain, gait, cycles=cycles, steps_per_cycle=60, save_every=6)
+    np.testing.assert_allclose(sparse.g, np.array(plain)[::6], atol=1e-12)
+    np.testing.assert_allclose(sparse.t, h * np.arange(n + 1)[::6])
+    with pytest.raises(GeoswimError, match="divide"):
+        simulate(chain, gait, cycles=cycles, steps_per_cycle=60, save_every=8)

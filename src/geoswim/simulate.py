@@ -26,11 +26,26 @@ from .errors import GeoswimError
 from .gaits import FourierGait
 from .lie import SE2, SE3, SO3
 
-__all__ = ["Trajectory", "body_velocity", "simulate"]
+__all__ = ["GAUSS_NODES", "Trajectory", "body_velocity", "magnus_steps", "simulate"]
 
 Array = NDArray[np.float64]
 
 _SQ3 = math.sqrt(3.0)
+
+#: Gauss-Legendre nodes of the two-node Magnus step, as fractions of the step.
+GAUSS_NODES = np.array([0.5 - _SQ3 / 6, 0.5 + _SQ3 / 6])
+
+# Steps evaluated at once when the step exponentials cannot be reused cycle after cycle.
+_CHUNK = 4096
+
+
+def magnus_steps(group, xi: Array, h: float) -> Array:
+    """Fourth-order Magnus step maps ``exp(Omega_n)`` from body twists at the two Gauss nodes
+    of each step, ``xi`` of shape (n, 2, dim):
+    ``Omega = h/2 (X_1 + X_2) + sqrt(3)/12 h^2 [X_1, X_2]`` (right multiplication)."""
+    X = group.hat(xi)
+    X1, X2 = X[:, 0], X[:, 1]
+    return group.exp(group.vee(h / 2 * (X1 + X2) + _SQ3 / 12 * h * h * (X1 @ X2 - X2 @ X1)))
 
 
 def body_velocity(chain: LinkChain, gait: FourierGait, t: ArrayLike) -> Array:
@@ -122,6 +137,7 @@ def simulate(
     t0: float = 0.0,
     check: bool = True,
     backend: str = "numpy",
+    save_every: int = 1,
 ) -> Trajectory:
     """Reconstruct the motion of ``chain`` executing ``gait`` for ``cycles`` periods.
 
@@ -135,6 +151,7 @@ def simulate(
     check: refuse gaits whose shapes fold or cross the links.
     backend: ``"numpy"`` (vectorised NumPy) or ``"numba"`` (the compiled, cached kernel of
         :mod:`geoswim.fastrecon`; same method, same result to rounding).
+    save_every: keep every k-th pose (the last step must be a saved one), for long runs.
     """
     if backend not in ("numpy", "numba"):
         raise GeoswimError(f"backend must be 'numpy' or 'numba', got {backend!r}")
@@ -147,8 +164,13 @@ def simulate(
         raise GeoswimError(f"cycles must be positive, got {cycles}")
     if steps_per_cycle < 4:
         raise GeoswimError(f"steps_per_cycle must be at least 4, got {steps_per_cycle}")
+    if save_every < 1:
+        raise GeoswimError(f"save_every must be a positive integer, got {save_every}")
     group = SE2 if chain.planar else SE3
     n_steps = max(1, round(cycles * steps_per_cycle))
+    if n_steps % save_every:
+        raise GeoswimError(f"save_every = {save_every} must divide the {n_steps} steps so that "
+                           "the final pose is kept")
     T = cycles * gait.period
     h = T / n_steps
     t = t0 + h * np.arange(n_steps + 1)
@@ -156,27 +178,45 @@ def simulate(
         chain.check_shape(gait.sample(max(64, 8 * gait.order)))
     g_start = None if g0 is None else _check_pose(g0, group.matrix_size)
     if backend == "numba":
+        if save_every != 1:
+            raise GeoswimError("save_every is for the numpy backend")
         from .fastrecon import reconstruct_batch
 
         res = reconstruct_batch(chain, gait, cycles=cycles, steps_per_cycle=steps_per_cycle,
                                 t0=t0, g0=g_start, save="all")
         return Trajectory(t=t, g=res.g[0], alpha=gait.alpha(t), chain=chain, gait=gait,
                           odometry=res.odometry[0])
-    # Body velocities at both Gauss nodes of every step, in one batched evaluation.
-    nodes = t[:-1, None] + h * np.array([0.5 - _SQ3 / 6, 0.5 + _SQ3 / 6])
-    xi = body_velocity(chain, gait, nodes)  # (n_steps, 2, dim)
-    X = group.hat(xi)
-    X1, X2 = X[:, 0], X[:, 1]
-    Omega = h / 2 * (X1 + X2) + _SQ3 / 12 * h * h * (X1 @ X2 - X2 @ X1)
-    steps = group.exp(group.vee(Omega))
-    g = np.empty((n_steps + 1, group.matrix_size, group.matrix_size))
-    g[0] = group.identity() if g_start is None else g_start
-    for k in range(n_steps):
-        g[k + 1] = g[k] @ steps[k]
-    # Raw odometry: Gauss quadrature of xi (order 4 as well).
-    odo = np.concatenate([np.zeros((1, group.dim)),
-                          np.cumsum(h / 2 * (xi[:, 0] + xi[:, 1]), axis=0)])
-    return Trajectory(t=t, g=g, alpha=gait.alpha(t), chain=chain, gait=gait, odometry=odo)
+    n_save = n_steps // save_every + 1
+    g = np.empty((n_save, group.matrix_size, group.matrix_size))
+    odo = np.zeros((n_save, group.dim))
+    pose = group.identity() if g_start is None else g_start
+    total = np.zeros(group.dim)
+    g[0] = pose
+    # xi(t) has the gait's period: when a whole number of steps spans a period, one period of
+    # step maps serves every cycle; otherwise the steps are evaluated chunk by chunk.  Either
+    # way memory stays bounded by a period or a chunk plus the saved poses.
+    per = steps_per_cycle if abs(cycles * steps_per_cycle - n_steps) < 1e-9 else 0
+    block = min(n_steps, per or _CHUNK)
+    cached: tuple[Array, Array] | None = None
+    for k0 in range(0, n_steps, block):
+        k1 = min(n_steps, k0 + block)
+        if per and cached is not None:
+            steps, dodo = cached[0][: k1 - k0], cached[1][: k1 - k0]
+        else:
+            nodes = t[k0:k1, None] + h * GAUSS_NODES
+            xi = body_velocity(chain, gait, nodes)  # (steps, 2, dim)
+            steps = magnus_steps(group, xi, h)
+            dodo = h / 2 * (xi[:, 0] + xi[:, 1])  # Gauss quadrature of xi, order 4 as well
+            if per:
+                cached = (steps, dodo)
+        for k in range(k0, k1):
+            pose = pose @ steps[k - k0]
+            total = total + dodo[k - k0]
+            if (k + 1) % save_every == 0:
+                g[(k + 1) // save_every] = pose
+                odo[(k + 1) // save_every] = total
+    ts = t[::save_every]
+    return Trajectory(t=ts, g=g, alpha=gait.alpha(ts), chain=chain, gait=gait, odometry=odo)
 
 
 def _check_pose(g0: ArrayLike, m: int) -> Array:

@@ -30,14 +30,13 @@ from ..connection import local_connection
 from ..errors import GeoswimError
 from ..gaits import FourierGait
 from ..lie import SE3, SO3
-from ..simulate import simulate
+from ..simulate import GAUSS_NODES, magnus_steps, simulate
 
 __all__ = ["REVERSED", "Execution", "PlanStep", "PrimitiveLibrary", "segment_poses"]
 
 Array = NDArray[np.float64]
 
 REVERSED = "-reversed"
-_SQ3 = math.sqrt(3.0)
 
 
 @dataclass(frozen=True)
@@ -68,10 +67,9 @@ def segment_poses(chain: LinkChain, a: ArrayLike, b: ArrayLike, *, steps: int = 
         g[1:] = g[0]
         return g
     h = 1.0 / steps
-    u = h * np.arange(steps)[:, None] + h * np.array([0.5 - _SQ3 / 6, 0.5 + _SQ3 / 6])
+    u = h * np.arange(steps)[:, None] + h * GAUSS_NODES
     xi = -np.einsum("...ij,j->...i", local_connection(chain, a + u[..., None] * d), d)
-    X1, X2 = SE3.hat(xi[:, 0]), SE3.hat(xi[:, 1])
-    steps_g = SE3.exp(SE3.vee(h / 2 * (X1 + X2) + _SQ3 / 12 * h * h * (X1 @ X2 - X2 @ X1)))
+    steps_g = magnus_steps(SE3, xi, h)
     for k in range(steps):
         g[k + 1] = g[k] @ steps_g[k]
     return g
