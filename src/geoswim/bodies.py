@@ -246,24 +246,8 @@ class LinkChain:
         axis = np.einsum("...ij,j->...i", poses[..., :3, :3], e)
         return centre - L / 2 * axis, centre + L / 2 * axis
 
-    def check_shape(self, alpha: ArrayLike) -> None:
-        """Refuse shapes where links fold onto or cross each other.
-
-        Adjacent links overlap when a joint turns by pi or more; other pairs are tested by the
-        distance between their centre-line segments."""
-        a = np.asarray(self._check_alpha(alpha), dtype=float)
-        if not np.all(np.isfinite(a)):
-            raise GeoswimError("shape variables must be finite")
-        phi = a - self.offsets
-        bad = np.abs(phi) >= np.pi - 1e-9
-        if np.any(bad):
-            idx = np.argwhere(bad)[0]
-            j = int(idx[-1])
-            raise GeoswimError(
-                f"shape alpha_{j + 1} = {a[tuple(idx)]:.4g} folds links {j + 1} and {j + 2} onto "
-                f"each other: keep alpha_{j + 1} within ({self.joints[j].offset - np.pi:.4g}, "
-                f"{self.joints[j].offset + np.pi:.4g})"
-            )
+    def _crossings(self, a: Array):
+        """For each pair of non-adjacent links, the mask of shapes where they stay apart."""
         if self.n_links < 3:
             return
         start, end = self.link_segments(a)
@@ -272,12 +256,42 @@ class LinkChain:
             for k in range(i + 2, self.n_links):
                 d = _segment_distance(start[..., i, :], end[..., i, :], start[..., k, :],
                                       end[..., k, :])
-                if np.any(d < tol):
-                    where = a.reshape(-1, a.shape[-1])[np.argmin(d.reshape(-1))]
-                    raise GeoswimError(
-                        f"links {i + 1} and {k + 1} intersect at shape {where.tolist()}: "
-                        "keep the gait away from folded shapes"
-                    )
+                yield i, k, d >= tol
+
+    def valid_shapes(self, alpha: ArrayLike) -> Array:
+        """Mask of shapes (``alpha.shape[:-1]``) that :meth:`check_shape` accepts: no joint
+        turned by pi or more, no two links crossing."""
+        a = np.asarray(self._check_alpha(alpha), dtype=float)
+        ok = np.all(np.abs(a - self.offsets) < np.pi - 1e-9, axis=-1) & np.all(
+            np.isfinite(a), axis=-1)
+        for _, _, apart in self._crossings(a):
+            ok &= apart
+        return ok
+
+    def check_shape(self, alpha: ArrayLike) -> None:
+        """Refuse shapes where links fold onto or cross each other.
+
+        Adjacent links overlap when a joint turns by pi or more; other pairs are tested by the
+        distance between their centre-line segments."""
+        a = np.asarray(self._check_alpha(alpha), dtype=float)
+        if not np.all(np.isfinite(a)):
+            raise GeoswimError("shape variables must be finite")
+        bad = np.abs(a - self.offsets) >= np.pi - 1e-9
+        if np.any(bad):
+            idx = np.argwhere(bad)[0]
+            j = int(idx[-1])
+            raise GeoswimError(
+                f"shape alpha_{j + 1} = {a[tuple(idx)]:.4g} folds links {j + 1} and {j + 2} onto "
+                f"each other: keep alpha_{j + 1} within ({self.joints[j].offset - np.pi:.4g}, "
+                f"{self.joints[j].offset + np.pi:.4g})"
+            )
+        for i, k, apart in self._crossings(a):
+            if not np.all(apart):
+                where = a.reshape(-1, a.shape[-1])[np.argmin(apart.reshape(-1))]
+                raise GeoswimError(
+                    f"links {i + 1} and {k + 1} intersect at shape {where.tolist()}: "
+                    "keep the gait away from folded shapes"
+                )
 
 
 def _segment_distance(p1: Array, q1: Array, p2: Array, q2: Array) -> Array:
@@ -314,18 +328,24 @@ def _drag(drag: str | DragModel, drag_ratio: float, planar: bool, length: float)
     raise GeoswimError(f"unknown drag model {drag!r}: use 'rft' or 'thesis'")
 
 
-def planar_chain(
-    n_links: int, link_length: float | Sequence[float] = 1.0, *, drag_ratio: float = 2.0,
-    drag: str | DragModel = "rft", reference: int | None = None, name: str | None = None,
-) -> LinkChain:
-    """A planar chain of ``n_links`` links along x with joints about +z (Purcell for 3)."""
+def _lengths(n_links: int, link_length: float | Sequence[float]) -> tuple[float, ...]:
+    """One length per link from a scalar or a sequence."""
     if n_links < 2:
-        raise GeoswimError(f"a planar chain needs at least 2 links, got {n_links}")
+        raise GeoswimError(f"a chain needs at least 2 links, got {n_links}")
     lengths = (
         (float(link_length),) * n_links if np.isscalar(link_length) else tuple(link_length)
     )
     if len(lengths) != n_links:
         raise GeoswimError(f"{n_links} links need {n_links} lengths, got {len(lengths)}")
+    return lengths
+
+
+def planar_chain(
+    n_links: int, link_length: float | Sequence[float] = 1.0, *, drag_ratio: float = 2.0,
+    drag: str | DragModel = "rft", reference: int | None = None, name: str | None = None,
+) -> LinkChain:
+    """A planar chain of ``n_links`` links along x with joints about +z (Purcell for 3)."""
+    lengths = _lengths(n_links, link_length)
     return LinkChain(
         lengths=lengths,
         joints=tuple(Joint((0.0, 0.0, 1.0)) for _ in range(n_links - 1)),
@@ -347,13 +367,7 @@ def spatial_chain(
     ``axes`` gives one joint axis per joint, or ``"yaw-pitch"`` for joints alternating about z
     and y (a discretised snake that bends in both directions, the thesis's Sec. 3.6 outlook).
     """
-    if n_links < 2:
-        raise GeoswimError(f"a chain needs at least 2 links, got {n_links}")
-    lengths = (
-        (float(link_length),) * n_links if np.isscalar(link_length) else tuple(link_length)
-    )
-    if len(lengths) != n_links:
-        raise GeoswimError(f"{n_links} links need {n_links} lengths, got {len(lengths)}")
+    lengths = _lengths(n_links, link_length)
     if isinstance(axes, str):
         if axes != "yaw-pitch":
             raise GeoswimError(f"unknown axis pattern {axes!r}: use 'yaw-pitch' or a list")

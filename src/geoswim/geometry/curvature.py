@@ -29,7 +29,7 @@ import numpy as np
 import xarray as xr
 from numpy.typing import ArrayLike, NDArray
 
-from ..bodies import LinkChain, _segment_distance
+from ..bodies import LinkChain
 from ..connection import connection_derivative, local_connection, row_labels
 from ..errors import GeoswimError
 from ..lie import SE2, SE3
@@ -124,17 +124,8 @@ def shape_grid(domain, n: int) -> tuple[Array, Array]:
 
 def valid_shapes(chain: LinkChain, alpha: ArrayLike) -> Array:
     """Boolean mask, shape ``alpha.shape[:-1]``: True where :meth:`LinkChain.check_shape`
-    would accept the shape (no joint folded by pi or more, no two links crossing)."""
-    a = np.asarray(alpha, dtype=float)
-    ok = np.all(np.abs(a - chain.offsets) < np.pi - 1e-9, axis=-1)
-    start, end = chain.link_segments(a)
-    tol = 1e-9 * min(chain.lengths)
-    for i in range(chain.n_links):
-        for k in range(i + 2, chain.n_links):
-            d = _segment_distance(start[..., i, :], end[..., i, :], start[..., k, :],
-                                  end[..., k, :])
-            ok &= d >= tol
-    return ok
+    would accept the shape (see :meth:`LinkChain.valid_shapes`)."""
+    return chain.valid_shapes(alpha)
 
 
 def curvature_grid(chain: LinkChain, n: int = 61, *, domain=None, form: str = "lie",
