@@ -31,7 +31,6 @@ from __future__ import annotations
 
 import difflib
 import math
-import tomllib
 import typing
 from dataclasses import dataclass
 from pathlib import Path
@@ -51,6 +50,7 @@ from .bodies import Joint, LinkChain, get_swimmer
 from .errors import GeoswimError
 from .gaits import NAMED_GAITS, FourierGait, GaitSpec, gait_from_mapping, get_gait
 from .hydro import RFTDrag, thesis_planar_K, thesis_spatial_K
+from .tomlio import read_toml
 
 __all__ = [
     "KINDS",
@@ -596,19 +596,8 @@ def _from_mapping(kind: str, data: dict, source: str, prefix: tuple = (),
     return _build_run(spec, data, source, base or Path("."))
 
 
-def _read(path: Path) -> dict:
-    try:
-        return tomllib.loads(path.read_text())
-    except FileNotFoundError:
-        raise GeoswimError(f"configuration file {path} does not exist") from None
-    except IsADirectoryError:
-        raise GeoswimError(f"{path} is a directory, not a configuration file") from None
-    except tomllib.TOMLDecodeError as err:
-        raise GeoswimError(f"{path}: not valid TOML: {err}") from None
-
-
 def _load(path: Path) -> tuple[str, Any]:
-    data = _read(path)
+    data = read_toml(path, "configuration file")
     source = str(path)
     kind = data.pop("kind", None)
     if kind is None:

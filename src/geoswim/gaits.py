@@ -19,7 +19,6 @@ Gaits are read from TOML files of the form accepted by the CLI::
 from __future__ import annotations
 
 import math
-import tomllib
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -29,6 +28,7 @@ from numpy.typing import ArrayLike, NDArray
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
 from .errors import GeoswimError
+from .tomlio import describe, read_toml
 
 __all__ = [
     "NAMED_GAITS",
@@ -192,13 +192,6 @@ class GaitSpec(BaseModel):
     alpha: list[_AlphaSpec] = Field(min_length=1)
 
 
-def _describe(err: ValidationError, source: str) -> str:
-    e = err.errors()[0]
-    loc = ".".join(str(p) for p in e["loc"]) or "(top level)"
-    val = e.get("input")
-    return f"{source}: field '{loc}' = {val!r}: {e['msg']}"
-
-
 def gait_from_mapping(data: dict, *, source: str = "gait", name: str = "gait") -> FourierGait:
     """Build a gait from a parsed TOML mapping, with messages naming source and field.
 
@@ -210,7 +203,7 @@ def gait_from_mapping(data: dict, *, source: str = "gait", name: str = "gait") -
     try:
         spec = GaitSpec.model_validate(data)
     except ValidationError as err:
-        raise GeoswimError(_describe(err, source)) from None
+        raise GeoswimError(describe(err, source)) from None
     K = max(max(len(a.cos), len(a.sin)) for a in spec.alpha)
     K = max(K, 1)
     cos = np.array([a.cos + [0.0] * (K - len(a.cos)) for a in spec.alpha])
@@ -222,10 +215,5 @@ def gait_from_mapping(data: dict, *, source: str = "gait", name: str = "gait") -
 def load_gait(path: str | Path) -> FourierGait:
     """Read a gait TOML file (see the module docstring for the format)."""
     path = Path(path)
-    try:
-        data = tomllib.loads(path.read_text())
-    except FileNotFoundError:
-        raise GeoswimError(f"gait file {path} does not exist") from None
-    except tomllib.TOMLDecodeError as err:
-        raise GeoswimError(f"{path}: not valid TOML: {err}") from None
+    data = read_toml(path, "gait file")
     return gait_from_mapping(data, source=str(path), name=path.stem)

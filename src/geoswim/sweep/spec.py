@@ -25,7 +25,6 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-import tomllib
 from pathlib import Path
 from typing import Literal
 
@@ -33,6 +32,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from ..errors import GeoswimError
+from ..tomlio import describe, read_toml
 from .models import MODELS
 
 __all__ = ["Axis", "SweepSpec", "load_spec"]
@@ -132,28 +132,15 @@ class SweepSpec(BaseModel):
         return hashlib.sha256(self.canonical().encode()).hexdigest()
 
 
-def _describe(err: ValidationError, source: str) -> str:
-    e = err.errors()[0]
-    loc = ".".join(str(p) for p in e["loc"]) or "(top level)"
-    msg = e["msg"].removeprefix("Value error, ")
-    return f"{source}: {loc}: {msg}"
-
-
 def spec_from_mapping(data: dict, *, source: str = "sweep spec") -> SweepSpec:
     """Validate a parsed mapping; errors name the source and the field."""
     try:
         return SweepSpec.model_validate(data)
     except ValidationError as err:
-        raise GeoswimError(_describe(err, source)) from None
+        raise GeoswimError(describe(err, source)) from None
 
 
 def load_spec(path: str | Path) -> SweepSpec:
     """Read and validate a sweep TOML file."""
     path = Path(path)
-    try:
-        data = tomllib.loads(path.read_text())
-    except FileNotFoundError:
-        raise GeoswimError(f"sweep spec {path} does not exist") from None
-    except tomllib.TOMLDecodeError as err:
-        raise GeoswimError(f"{path}: not valid TOML: {err}") from None
-    return spec_from_mapping(data, source=str(path))
+    return spec_from_mapping(read_toml(path, "sweep spec"), source=str(path))
