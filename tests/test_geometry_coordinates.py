@@ -47,8 +47,33 @@ def test_rotation_part_is_hodge_projection(oc):
 
 
 def test_frame_change_does_not_change_the_motion(oc):
-    """Stokes holds in the new coordinates too: the BVI of A^beta equals the raw odometry of the
-    new frame's body velocity, and a frame change at the straight shape is the identity."""
+    """The new frame h(t) = g(t) beta(alpha(t)) of a simulated swimmer moves with body velocity
+    (h^-1 h')^vee = -A^beta(alpha) alpha_dot, with A^beta = Ad_{beta^-1} A - (beta^-1 d beta)^vee;
+    checked against finite differences of the simulated poses and of the frame itself."""
+    from geoswim.lie import SE2
+    from geoswim.simulate import simulate
+
+    chain = oc.chain
+    gait = circle((0.3, -0.2), 0.8)
+    traj = simulate(chain, gait, cycles=1, steps_per_cycle=2000)
+    k = np.array([300, 900, 1500])
+    dt = traj.t[1] - traj.t[0]
+    h = traj.g @ oc.frame(traj.alpha)
+    hdot = (h[k + 1] - h[k - 1]) / (2 * dt)
+    xi_new = SE2.vee(SE2.inverse(h[k]) @ hdot)
+    pred = -np.einsum("kij,kj->ki", oc.connection(traj.alpha[k]), gait.alpha_dot(traj.t[k]))
+    np.testing.assert_allclose(xi_new, pred, atol=1e-5)
+    # the frame-change formula against finite differences of beta
+    a = np.array([0.4, -0.7])
+    eps = 1e-6
+    beta = oc.frame(a)
+    A = local_connection(chain, a)
+    for i in range(2):
+        d = np.zeros(2)
+        d[i] = eps
+        dbeta = (oc.frame(a + d) - oc.frame(a - d)) / (2 * eps)
+        expect = SE2.Ad(SE2.inverse(beta)) @ A[:, i] - SE2.vee(SE2.inverse(beta) @ dbeta)
+        np.testing.assert_allclose(oc.connection(a)[:, i], expect, atol=1e-7)
     np.testing.assert_allclose(oc.frame(np.zeros(2)), np.eye(3), atol=1e-12)
 
 
