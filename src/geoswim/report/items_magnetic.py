@@ -1,0 +1,433 @@
+"""Report items of thesis Ch. 4 (magnetic swimmers): Figs. 4.2-4.6, Tables 4.2-4.5 and
+Fig. 4.13.
+
+The model is ``geoswim.magnetic`` with Table 4.1's parameters as ``docs/magnetic.md`` reads
+them (``T_m = c_t L^3 / (V h B) = 0.1 s``, ``xi = c_t``, ``c_n = 2 c_t``).  The main
+discrepancy with the thesis (sweep peak 3.9 Hz vs 7.6 Hz; 33.7 L vs Table 4.2's 18.12) is
+diagnosed in ``docs/magnetic_thesis_comparison.md`` with ``scripts/thesis_magnetic_variants.py``;
+Fig. 4.2 shows, beside geoswim's curve, the only discrete reading that moves the peak to
+7.6 Hz: Table 4.1's ``xi`` taken as the *normal* drag (``c_n = xi``, ``c_t = xi / 2``), which
+is a parameter choice of the same library model, not a different model.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from ..magnetic import (
+    MagneticChain,
+    basin,
+    frequency_sweep,
+    limit_cycle,
+    make_input,
+    regenerate_tables,
+    simulate,
+    simulate_batch,
+    turning_time,
+)
+from ..magnetic.analysis import PRINTED_TABLES
+from ..magnetic.paths import centre, circle, rectangle
+from .core import ItemResult, item
+
+#: Sec. 4.3.1's swimmer: m_t = (0.5, 1), no spring, Table 4.1 defaults.
+M_TWO = (0.5, 1.0)
+F_THESIS = 7.6  # Hz, the thesis's operating frequency
+DIAG = "docs/magnetic_thesis_comparison.md"
+
+
+def _plt():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _chain(**kw) -> MagneticChain:
+    return MagneticChain(m_t=M_TWO, **kw)
+
+
+def _xi_is_cn_chain() -> MagneticChain:
+    """Hypothesis (a) of the diagnosis: Table 4.1's xi = 0.1 is c_n, so c_t = 0.05."""
+    return _chain(c_t=0.05, c_n=0.1)
+
+
+@item("fig4.2", "Fig. 4.2: frequency sweep of the two-link magnetic swimmer")
+def fig4_2(out: Path, quick: bool) -> ItemResult:
+    plt = _plt()
+    if quick:
+        fr = np.concatenate([np.arange(1.0, 12.0, 1.0), [15, 20, 30, 50, 75, 100]])
+        cycles = 30
+    else:
+        fr = np.concatenate([np.arange(0.5, 20.0, 0.25), np.arange(20.0, 100.1, 5.0)])
+        cycles = 80
+    runs = {"geoswim (xi = c_t, T_m = 0.1 s)": _chain(),
+            "reading (a): xi = c_n (c_t = 0.05)": _xi_is_cn_chain()}
+    sweeps = {k: frequency_sweep(ch, fr, cycles=cycles) for k, ch in runs.items()}
+    fig, ax = plt.subplots(figsize=(6.5, 4))
+    cols = ["frequency_hz"]
+    table = [fr]
+    for (k, ds), c in zip(sweeps.items(), ("C0", "C1"), strict=True):
+        d100 = 100 * ds["average_speed"].values  # steady displacement in T_max = 100 s [L]
+        ax.plot(fr, d100, "-o", ms=2.5, color=c, label=k)
+        ax.axvline(ds.attrs["peak_frequency"], color=c, lw=0.8, ls="--")
+        cols.append("disp_100s_L " + k.split(" (")[0].split(":")[0])
+        table.append(d100)
+    ax.plot([F_THESIS], [0.092 * 2 * 100], "k*", ms=12, label="thesis: 7.6 Hz, 0.092 BL/s")
+    ax.set_xscale("log")
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel("displacement in 100 s [L]")
+    ax.set_title("u_trans = (1, sin wt), m = (0.5, 1), no spring")
+    ax.legend(fontsize="small")
+    fig.tight_layout()
+    fig.savefig(out / "fig4_2.png", dpi=110)
+    plt.close(fig)
+    np.savetxt(out / "fig4_2.csv", np.column_stack(table), delimiter=",",
+               header=",".join(cols), comments="")
+    g, a = sweeps.values()
+    pg, sg = g.attrs["peak_frequency"], g.attrs["peak_speed"]
+    pa, sa = a.attrs["peak_frequency"], a.attrs["peak_speed"]
+    return ItemResult(
+        thesis=("displacement in T_max = 100 s over 0-100 Hz peaks at 7.6 Hz (~8 Hz); "
+                "v_avg = 0.092 BL/s"),
+        geoswim=(f"peak {pg:.2f} Hz, {sg:.3f} L/s = {sg / 2:.3f} BL/s (BL = 2L), i.e. "
+                 f"{100 * sg:.1f} L in 100 s; per cycle at the peak {sg / pg:.3f} L. With xi read "
+                 f"as c_n: peak {pa:.2f} Hz, {sa / 2:.3f} BL/s"),
+        difference=(f"peak frequency x{F_THESIS / pg:.2f} lower, speed x{sg / 2 / 0.092:.1f} "
+                    f"higher; reading xi = c_n matches the frequency ({pa:.2f} Hz) but the speed "
+                    f"is then x{sa / 2 / 0.092:.1f} the thesis's"),
+        explanation=(
+            "Both curves are geoswim's derived model; they differ only in which drag Table "
+            "4.1's xi is. A time-unit change (xi = c_n, Hz vs rad/s, unnormalised m) only "
+            "rescales the frequency axis: the displacement per cycle at the speed peak is "
+            f"invariant ({sg / pg:.3f} L here) while the thesis's numbers imply "
+            f"{0.092 * 2 / F_THESIS:.4f} L per cycle (0.092 BL/s x 2 L / 7.6 Hz), ~5x less. "
+            "Of the discrete hypotheses tested in scripts/thesis_magnetic_variants.py (xi = "
+            "c_n; Eq. 2.18's missing c_n as printed; torques about link ends; spring sign; "
+            "100 s from theta = 0 vs steady; BL = L vs 2L), only xi = c_n reproduces 7.6 Hz "
+            f"and none gives 0.092 BL/s together with it; see {DIAG}. The transient from "
+            "theta = 0 changes the 100 s displacement by < 1 % (not plotted)."),
+        files=["fig4_2.png", "fig4_2.csv"],
+        data={"peak_frequency_hz": pg, "peak_speed_L_per_s": sg, "peak_speed_BL_per_s": sg / 2,
+              "xi_is_cn": {"peak_frequency_hz": pa, "peak_speed_BL_per_s": sa / 2},
+              "cycles": cycles, "n_frequencies": int(fr.size)},
+    )
+
+
+@item("fig4.3", "Fig. 4.3: limit cycle from random initial orientations")
+def fig4_3(out: Path, quick: bool) -> ItemResult:
+    plt = _plt()
+    ch = _chain()
+    field = make_input("trans", 1.0, F_THESIS)
+    lc = limit_cycle(ch, field)
+    n_paths, cycles = (8, 12) if quick else (24, 30)
+    rng = np.random.default_rng(42)
+    th0 = rng.uniform(-np.pi, np.pi, (n_paths, 2))
+    t = np.linspace(0, cycles / F_THESIS, 40 * cycles + 1)
+    Y = simulate_batch(ch, field, t, q0=th0)
+    bs = basin(ch, field, samples=60 if quick else 400, cycles=40 if quick else 60, seed=1,
+               fixed_point=lc.fixed_point)
+    # one period of the cycle itself
+    tc = np.linspace(0, 1 / F_THESIS, 201)
+    C = simulate(ch, field, tc, q0=lc.fixed_point).angles
+    fig, ax = plt.subplots(figsize=(5, 5))
+    for p in Y[:, :, 2:]:
+        shift = 2 * np.pi * np.round((p[-1] - lc.fixed_point) / (2 * np.pi))
+        ax.plot(*(p - shift).T, lw=0.6)  # same cycle modulo 2 pi per angle
+    ax.plot(*C.T, "k", lw=2, label="limit cycle")
+    ax.plot(*lc.fixed_point, "k*", ms=10, label="fixed point of the period map")
+    ax.set_xlabel(r"$\theta_1$ [rad]")
+    ax.set_ylabel(r"$\theta_2$ [rad]")
+    ax.set_title(f"u_trans at {F_THESIS} Hz, {n_paths} random starts")
+    ax.legend(fontsize="small")
+    fig.tight_layout()
+    fig.savefig(out / "fig4_3.png", dpi=110)
+    plt.close(fig)
+    np.savetxt(out / "fig4_3.csv", np.column_stack([tc, C]), delimiter=",",
+               header="t_s,theta1_rad,theta2_rad", comments="")
+    mods = np.abs(lc.multipliers)
+    frac = bs.attrs["fraction_converged"]
+    return ItemResult(
+        thesis=("all random initial orientations converge to the same limit cycle in "
+                "(theta_1, theta_2): a large basin, even from links off by pi"),
+        geoswim=(f"{100 * frac:.1f} % of {bs.sizes['sample']} seeded uniform starts in "
+                 f"[-pi, pi]^2 reach the cycle (mod 2 pi) within {bs.attrs['cycles']} periods; "
+                 f"Floquet multipliers |mu| = {mods[0]:.3g}, {mods[1]:.3g}; fixed point "
+                 f"theta = ({lc.fixed_point[0]:.3f}, {lc.fixed_point[1]:.3f}) rad; "
+                 f"{lc.displacement_per_cycle[0]:.4f} L per cycle along x"),
+        difference=("qualitatively the same; the thesis gives no multipliers (geoswim's are "
+                    "an addition)"),
+        explanation=("The angle dynamics are independent of (x, y), so the stroboscopic map on "
+                     "(theta_1, theta_2) carries the stability; its fixed point is found by "
+                     "Newton and its Jacobian by central differences. Both multipliers are well "
+                     "inside the unit circle, so the cycle is exponentially stable; paths are "
+                     "drawn shifted by multiples of 2 pi onto the cycle. The cycle's size "
+                     f"depends on the drag reading (see {DIAG})."),
+        files=["fig4_3.png", "fig4_3.csv"],
+        data={"multipliers_modulus": mods.tolist(), "fixed_point": lc.fixed_point.tolist(),
+              "fraction_converged": frac, "residual": lc.residual},
+    )
+
+
+@item("fig4.4", "Fig. 4.4: translation trajectory of the two-link swimmer")
+def fig4_4(out: Path, quick: bool) -> ItemResult:
+    plt = _plt()
+    ch = _chain()
+    T = 20.0 if quick else 100.0
+    t = np.linspace(0, T, int(T * F_THESIS * 20) + 1)
+    tr = simulate(ch, make_input("trans", 1.0, F_THESIS), t)
+    fig, axes = tr.plot()
+    axes[0].set_title(f"head path, u_trans at {F_THESIS} Hz, {T:g} s")
+    fig.savefig(out / "fig4_4.png", dpi=110)
+    plt.close(fig)
+    step = 10
+    np.savetxt(out / "fig4_4.csv", np.column_stack([t[::step], tr.states[::step]]),
+               delimiter=",", header="t_s,x_m,y_m,theta1_rad,theta2_rad", comments="")
+    d = (tr.head[-1] - tr.head[0]) / ch.L
+    v = float(np.hypot(*d) / T)
+    late = tr.angles[len(t) // 2 :]
+    return ItemResult(
+        thesis=("translation along the constant field component (X_w); links stay aligned "
+                "with it; v_avg = 0.092 BL/s at 7.6 Hz"),
+        geoswim=(f"over {T:g} s: dx = {d[0]:.2f} L, dy = {d[1]:.3f} L, v_avg = {v:.3f} L/s = "
+                 f"{v / 2:.3f} BL/s; angles oscillate about ({late[:, 0].mean():.2f}, "
+                 f"{late[:, 1].mean():.2f}) rad with amplitudes "
+                 f"({np.ptp(late[:, 0]) / 2:.2f}, {np.ptp(late[:, 1]) / 2:.2f}) rad"),
+        difference=f"direction and alignment agree; speed x{v / 2 / 0.092:.1f} the thesis's",
+        explanation=("Motion is along +x, the constant component, with the links oscillating "
+                     "about it (the 'magnetisation spring'); the head's y oscillates at the "
+                     f"field frequency. The speed factor is the drag/time-scale discrepancy "
+                     f"diagnosed in {DIAG}."),
+        files=["fig4_4.png", "fig4_4.csv"],
+        data={"duration_s": T, "dx_L": float(d[0]), "dy_L": float(d[1]),
+              "speed_BL_per_s": v / 2},
+    )
+
+
+@item("fig4.5", "Fig. 4.5: rectangle by switching")
+def fig4_5(out: Path, quick: bool) -> ItemResult:
+    plt = _plt()
+    ch = _chain()
+    w, h = (2.0, 1.0) if quick else (4.0, 2.0)
+    res = rectangle(ch, w, h, frequency=F_THESIS, samples_per_cycle=4 if quick else 10)
+    tr = res.trajectory
+    c = centre(ch, tr.states) - centre(ch, tr.states[0])
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    axes[0].plot(*c.T, lw=0.8, label="chain centroid")
+    axes[0].plot(*res.reference.T, "r--", lw=1, label="reference (Eq. 4.9)")
+    axes[0].set_aspect("equal", adjustable="datalim")
+    axes[0].set_xlabel("x / L")
+    axes[0].set_ylabel("y / L")
+    axes[0].legend(fontsize="small")
+    edges = [0.0, *res.errors["switching_times"]]
+    for k in range(4):
+        m = (tr.times >= edges[k]) & (tr.times < edges[k + 1])
+        th = np.angle(np.exp(1j * tr.angles[m]))
+        axes[1].plot(*th.T, ".", ms=1.5, label=f"side {k + 1}: R_{k}pi/2 u_trans")
+    axes[1].set_xlabel(r"$\theta_1$ (wrapped) [rad]")
+    axes[1].set_ylabel(r"$\theta_2$ (wrapped) [rad]")
+    axes[1].legend(fontsize="small", markerscale=5)
+    fig.tight_layout()
+    fig.savefig(out / "fig4_5.png", dpi=110)
+    plt.close(fig)
+    np.savetxt(out / "fig4_5.csv", np.column_stack([tr.times, c, tr.angles]), delimiter=",",
+               header="t_s,cx_L,cy_L,theta1_rad,theta2_rad", comments="")
+    e = res.errors
+    return ItemResult(
+        thesis=("switching R_{k pi/2} u_trans at t_1..t_4 (Eq. 4.9, chosen from the average "
+                "speed) tracks a rectangle, with transients at each switch; one limit cycle per "
+                "side"),
+        geoswim=(f"{w:g} x {h:g} L rectangle, switching at "
+                 f"{', '.join(f'{s:.1f}' for s in e['switching_times'])} s: centroid max "
+                 f"distance to the reference {e['max']:.3f} L, rms {e['rms']:.3f} L, final "
+                 f"{e['final']:.3f} L from the start"),
+        difference="same behaviour; the thesis gives no error numbers",
+        explanation=("Switching times are side / measured steady speed; the heading turn is "
+                     "angle(d) - angle(v0) by rotation equivariance. The errors are the "
+                     "re-orientation transients after each switch (the links swing by pi/2 "
+                     "to the new constant component), as the thesis notes. Each side's "
+                     "(theta_1, theta_2) cycle is the first one rotated by k pi/2."),
+        files=["fig4_5.png", "fig4_5.csv"],
+        data={"errors": e, "width_L": w, "height_L": h},
+    )
+
+
+@item("fig4.6", "Fig. 4.6: circle and turn in place")
+def fig4_6(out: Path, quick: bool) -> ItemResult:
+    plt = _plt()
+    ch = _chain()
+    res = {r: circle(ch, ratio=r, frequency=F_THESIS) for r in (20.0, 200.0)}
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.5))
+    rows = []
+    for ax, (r, c) in zip(axes, res.items(), strict=True):
+        tr = c["trajectory"]
+        p = centre(ch, tr.states)
+        ax.plot(*(tr.head / ch.L).T, lw=0.6, label="head")
+        ax.plot(*p.T, lw=1.2, label="centroid")
+        phi = np.linspace(0, 2 * np.pi, 200)
+        ax.plot(c["centre"][0] + c["radius"] * np.cos(phi),
+                c["centre"][1] + c["radius"] * np.sin(phi), "k:", lw=1, label="fitted circle")
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.set_title(f"w_slow = w/{r:g}: R = {c['radius']:.3f} L")
+        ax.set_xlabel("x / L")
+        ax.set_ylabel("y / L")
+        ax.legend(fontsize="small")
+        rows.append([r, c["w_slow"], c["radius"], c["predicted_radius"], c["fit_rms"],
+                     c["net_displacement"]])
+    fig.tight_layout()
+    fig.savefig(out / "fig4_6.png", dpi=110)
+    plt.close(fig)
+    np.savetxt(out / "fig4_6.csv", np.array(rows), delimiter=",", comments="",
+               header="ratio,w_slow_rad_s,radius_L,predicted_radius_L,fit_rms_L,"
+                      "net_displacement_L")
+    a, b = res[20.0], res[200.0]
+    return ItemResult(
+        thesis=("u_circle = R(w_slow t) u_trans (Eq. 4.10): w_slow = w/20 turns (nearly) in "
+                "place, w_slow = w/200 traces a circle"),
+        geoswim=(f"w/20: centroid circle R = {a['radius']:.3f} L (v0/w_slow = "
+                 f"{a['predicted_radius']:.3f} L); w/200: R = {b['radius']:.3f} L (v0/w_slow = "
+                 f"{b['predicted_radius']:.3f} L, fit rms {b['fit_rms']:.1e} L); one slow "
+                 f"turn returns the centroid to within {a['net_displacement']:.3f} / "
+                 f"{b['net_displacement']:.3f} L of its start"),
+        difference=("same qualitative result; the thesis gives no radii. 'Turn in place' is a "
+                    f"circle {a['radius'] / 2:.2f} body lengths in radius here"),
+        explanation=("Following the slowly rotating constant component, the swimmer moves at "
+                     "its steady speed v0 along it, so it traces a circle of radius ~ "
+                     "v0 / w_slow: ten times smaller for w/20 (plus a lag, hence the larger "
+                     "measured radius). The radii scale with v0, which is ~5x the thesis's "
+                     f"(see {DIAG})."),
+        files=["fig4_6.png", "fig4_6.csv"],
+        data={"w20": {k: v for k, v in a.items() if k != "trajectory"},
+              "w200": {k: v for k, v in b.items() if k != "trajectory"}},
+    )
+
+
+def _tables_html(tabs) -> str:
+    parts = []
+    for name, ds in tabs.items():
+        cols = list(ds["magnetization"].values)
+        head = "".join(f"<th>{c}</th>" for c in cols)
+        body = []
+        for inp in ds["input"].values:
+            cells = "".join(
+                f"<td>{float(ds.printed.sel(input=inp, magnetization=c)):.4g} / "
+                f"{float(ds.displacement.sel(input=inp, magnetization=c)):.4g}</td>"
+                for c in cols)
+            body.append(f"<tr><th>{inp}</th>{cells}</tr>")
+        parts.append(f"<h3>Table {name} (printed / geoswim, L in 100 s)</h3><table border=1>"
+                     f"<tr><th>input</th>{head}</tr>{''.join(body)}</table>")
+    return "\n".join(parts)
+
+
+@item("tables4.2-4.5", "Tables 4.2-4.5: translation of two- and three-link swimmers")
+def tables4_2_5(out: Path, quick: bool) -> ItemResult:
+    names = ("4.2", "4.3") if quick else ("4.2", "4.3", "4.4", "4.5")
+    tabs = regenerate_tables(frequency=F_THESIS, tables=names)
+    rows = ["table,input,magnetization,printed,geoswim_displacement_L,dx_L,dy_L,"
+            "steady_per_cycle_L"]
+    for name, ds in tabs.items():
+        for inp in ds["input"].values:
+            for c in ds["magnetization"].values:
+                s = ds.sel(input=inp, magnetization=c)
+                rows.append(f"{name},{inp},\"{c}\",{float(s.printed):.6g},"
+                            f"{float(s.displacement):.6g},{float(s.dx):.6g},{float(s.dy):.6g},"
+                            f"{float(s.per_cycle):.6g}")
+    (out / "tables4_2-4_5.csv").write_text("\n".join(rows) + "\n")
+    html = _tables_html(tabs)
+    (out / "tables4_2-4_5.html").write_text(f"<!doctype html><meta charset='utf-8'>{html}")
+    text = "; ".join(
+        f"T{n} " + ", ".join(
+            f"{inp} " + "/".join(f"{float(ds.displacement.sel(input=inp, magnetization=c)):.3g}"
+                                 for c in ds["magnetization"].values)
+            for inp in ds["input"].values)
+        for n, ds in tabs.items())
+    t2 = tabs["4.2"]
+    g12 = float(t2.displacement.sel(input="trans", magnetization="(1, 2)"))
+    sin12 = float(t2.displacement.sel(input="sin", magnetization="(1, 2)"))
+    skipped = "" if not quick else " (--quick: Tables 4.4-4.5, the three-link ones, skipped)"
+    return ItemResult(
+        thesis="; ".join(f"T{n} " + ", ".join(f"{r} " + "/".join(f"{v:g}" for v in vals)
+                                              for r, vals in PRINTED_TABLES[n]["rows"].items())
+                         for n in names) + " (columns as in the headers, rows in input order)",
+        geoswim=text + " [L in 100 s at 7.6 Hz from theta = 0]" + skipped,
+        difference=(f"Table 4.2 u_trans (1,2): {g12:.2f} vs 18.12 (x{g12 / 18.12:.2f}); zero "
+                    "rows agree; the printed non-zero (0, sin) entries (0.013, 0.104) are 0 "
+                    f"here up to integration error ({sin12:.1e}); three-link and spring "
+                    "entries differ in size, often by large factors"),
+        explanation=(
+            "Reading of the garbled tables (docs/magnetic.md): columns in header order "
+            "(Table 4.2's displaced '(0,1)' belongs to the header); Tables 4.3-4.5's data rows "
+            "are shifted up one line and are shifted back (u_trans, (1,0), (0, sin), "
+            "(0, 8 sin)); ratios (1, r) realised as m_t = ratios / max; quantity read as net "
+            "displacement in L over 100 s at 7.6 Hz from theta = 0 (18.12 ~ 0.092 BL/s x 100 "
+            "s x 2 L). Spring-free (0, sin) is a driftless single-input system, so its net "
+            "motion over whole cycles is exactly 0: the printed 0.013/0.104 cannot be net "
+            "displacement (perhaps peak excursion). (1,1) u_trans is a pure transient "
+            "(zero steady speed). The (1,2) factor is the drag/time-scale discrepancy of "
+            f"Fig. 4.2; no discrete hypothesis reproduces 18.12 (see {DIAG}). (0, 8 sin) "
+            "entries depend on which side the links swing to and are tolerance-sensitive."),
+        files=["tables4_2-4_5.csv", "tables4_2-4_5.html"],
+        data={n: {"displacement": ds.displacement.values.tolist(),
+                  "printed": ds.printed.values.tolist(),
+                  "inputs": list(ds["input"].values),
+                  "magnetizations": list(ds["magnetization"].values)}
+              for n, ds in tabs.items()},
+    )
+
+
+def _simulated_turning_time(ch: MagneticChain, theta_star: float, t_max: float) -> float:
+    """Time for a single link from theta = 0 in B = (0, B) to reach ``theta_star`` (dense
+    sampling of the integrated motion, linear interpolation)."""
+    t = np.linspace(0, t_max, 4001)
+    th = simulate(ch, (0.0, ch.field_scale), t, rtol=1e-10, atol=1e-12).angles[:, 0]
+    k = int(np.searchsorted(th, theta_star))
+    return float(t[k - 1] + (theta_star - th[k - 1]) * (t[k] - t[k - 1]) / (th[k] - th[k - 1]))
+
+
+@item("fig4.13", "Fig. 4.13: single-link turning time against magnetisation")
+def fig4_13(out: Path, quick: bool) -> ItemResult:
+    plt = _plt()
+    target = math.pi / 2 - 0.05
+    h = np.linspace(0.25, 4.0, 6 if quick else 16)
+    chains = [MagneticChain(m_t=(1.0,), magnetization=v) for v in h]
+    closed = np.array([turning_time(c, target) for c in chains])
+    # Eq. 4.26 as printed, theta = 2 atan(tanh(3 t / T_m)), inverted at theta*
+    eq426 = np.array([c.T_m / 3 * math.atanh(math.tan(target / 2)) for c in chains])
+    sim = np.array([_simulated_turning_time(c, target, 3 * tc) for c, tc in zip(chains, closed,
+                                                                               strict=True)])
+    slope = float(np.polyfit(np.log(h), np.log(sim), 1)[0])
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    ax.plot(h, closed, "-", label="closed form (Eq. 4.26)")
+    ax.plot(h, sim, "o", ms=4, label="simulation")
+    ax.set_xlabel("magnetisation h [A/m] (V = 1 m^3, B = 1 T)")
+    ax.set_ylabel("time to turn 0 -> pi/2 - 0.05 [s]")
+    ax.set_title("single link; experimental curve not available")
+    ax.legend(fontsize="small")
+    fig.tight_layout()
+    fig.savefig(out / "fig4_13.png", dpi=110)
+    plt.close(fig)
+    np.savetxt(out / "fig4_13.csv", np.column_stack([h, closed, eq426, sim]), delimiter=",",
+               header="h_A_per_m,T_closed_form_s,T_eq4_26_s,T_simulated_s", comments="")
+    rel = float(np.max(np.abs(sim - closed) / closed))
+    return ItemResult(
+        thesis=("T_turn ~ 1/M from theta = 2 atan(tanh(3 t / T_m)) (Eq. 4.26); simulation "
+                "(blue) and experiment (red) agree"),
+        geoswim=(f"simulated T_turn matches the closed form within {rel:.1e} (relative) over "
+                 f"h = {h[0]:g}-{h[-1]:g} A/m; log-log slope {slope:.4f}; e.g. h = 1: "
+                 f"{closed[np.argmin(abs(h - 1))]:.4f} s to reach pi/2 - 0.05"),
+        difference=("closed form and simulation agree; the experimental red curve is not "
+                    "available to geoswim, so only the simulated side is reproduced"),
+        explanation=("theta reaches pi/2 only as t -> infinity, so the turning time is taken "
+                     "to theta* = pi/2 - 0.05: T = (2/k) atanh(tan(theta*/2)) with k = "
+                     "12 V h m_t B / (c_n L^3) = 6/T_m, which is Eq. 4.26 inverted (T_m with "
+                     "xi = c_t, docs/magnetic.md) and exactly proportional to 1/h (slope -1). "
+                     "Eq. 4.25's printed x-entry of g_1 is corrected (-3 sin^2), which does "
+                     "not affect theta."),
+        files=["fig4_13.png", "fig4_13.csv"],
+        data={"h": h.tolist(), "closed_form_s": closed.tolist(), "eq4_26_s": eq426.tolist(),
+              "simulated_s": sim.tolist(), "loglog_slope": slope, "max_rel_diff": rel},
+    )
