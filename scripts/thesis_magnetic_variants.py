@@ -184,16 +184,16 @@ def _run(prm, m, cycles, steps, out):
 
 
 def grid(freq: np.ndarray, settle_s: float = 4.0) -> tuple[np.ndarray, np.ndarray]:
-    """Steps per cycle (``h <= 1 ms`` and at least 64 per cycle) and cycles (``>= 12`` and at
+    """Steps per cycle (``h <= 2 ms`` and at least 64 per cycle) and cycles (``>= 12`` and at
     least ``settle_s`` seconds, enough for the stroboscopic map to converge)."""
-    steps = np.maximum(64, np.ceil(1e3 / freq)).astype(np.int64)
-    cycles = np.maximum(12, np.ceil(settle_s * freq)).astype(np.int64)
+    steps = np.maximum(64, np.ceil(500 / freq)).astype(np.int64)
+    cycles = np.maximum(12, np.ceil(settle_s * freq - 1e-9)).astype(np.int64)
     return steps, cycles
 
 
-def simulate_rows(rows) -> list[np.ndarray]:
+def simulate_rows(rows, settle_s: float = 4.0) -> list[np.ndarray]:
     """``rows``: tuples ``(variant, m, freq, kappa, (bx_amp, by_amp))`` -> per row the states
-    at the cycle ends ``(cycles + 1, N + 2)`` from ``q = 0``."""
+    at the cycle ends ``(cycles + 1, N + 2)`` from ``q = 0`` (cycles from :func:`grid`)."""
     prm, ms = [], []
     for var, m, f, kap, (ax, ay) in rows:
         ct, cn, k = var.coefficients()
@@ -201,7 +201,7 @@ def simulate_rows(rows) -> list[np.ndarray]:
                     ax, ay))
         ms.append(m)
     prm = np.asarray(prm, dtype=float)
-    steps, cycles = grid(prm[:, 5])
+    steps, cycles = grid(prm[:, 5], settle_s)
     out = np.full((len(rows), int(cycles.max()) + 1, len(ms[0]) + 2), np.nan)
     _run(prm, np.asarray(ms, dtype=float), cycles, steps, out)
     return [out[b, : cycles[b] + 1] for b in range(len(rows))]
@@ -270,26 +270,36 @@ def sweep(vs: list[Variant], fr: np.ndarray) -> dict:
 
 
 def tables(vs: list[Variant]) -> dict:
-    """Table 4.2 (no spring) and Table 4.3 (kappa = 0.01 N m, both spring signs) at 7.6 Hz,
-    100 s from theta = 0, ratios (1, r) realised as m_t = ratios / max(ratios); ``nan`` where
-    the stroboscopic map has not converged (no limit cycle reached)."""
+    """Table 4.2 (no spring) and Table 4.3's u_trans row (kappa = 0.01 N m, both spring signs)
+    at 7.6 Hz, ``nan`` where no limit cycle is reached (the solution diverges or wanders),
+    100 s from theta = 0 (integrated over the whole 100 s: springs relax over T_k = 10 s),
+    ratios (1, r) realised as m_t = ratios / max(ratios)."""
     cols = {"(1,1)": (1.0, 1.0), "(1,2)": (0.5, 1.0), "(0,1)": (0.0, 1.0)}
-    inputs = {"trans": (1.0, 1.0), "sin": (0.0, 1.0), "sin8": (0.0, 8.0)}
+    inputs = {"trans": (1.0, 1.0), "sin": (0.0, 1.0)}
     rows, keys = [], []
     for v in vs:
         for tab, kap, sign in (("4.2", 0.0, 1), ("4.3", KAPPA, 1), ("4.3-printed-sign", KAPPA, -1)):
             vv = Variant(v.xi_is, v.coupling, v.own_end_torques, sign)
             for inp, amp in inputs.items():
-                if tab == "4.2" and inp == "sin8":
+                if tab != "4.2" and inp != "trans":  # spring tables: the u_trans row
                     continue
                 for col, m in cols.items():
                     rows.append((vv, m, 7.6, kap, amp))
                     keys.append((v.name, tab, inp, col))
     out: dict = {}
-    for (vn, tab, inp, col), Y in zip(keys, simulate_rows(rows), strict=True):
-        d, _, cv = over_100s(Y, 7.6)
-        out.setdefault(vn, {}).setdefault(tab, {}).setdefault(inp, {})[col] = (
-            d if cv < 1e-6 else float("nan"))
+    spring = [r[3] > 0 for r in rows]
+    Ys = iter(simulate_rows([r for r, sp in zip(rows, spring, strict=True) if not sp]))
+    Ysp = iter(simulate_rows([r for r, sp in zip(rows, spring, strict=True) if sp],
+                             settle_s=100.0))
+    for (vn, tab, inp, col), sp in zip(keys, spring, strict=True):
+        if sp:  # whole 100 s integrated
+            Y = next(Ysp)
+            d = float(np.hypot(*(Y[-1, :2] - Y[0, :2])) / L)
+            d = d if np.all(np.isfinite(Y[-1])) and d < 1e6 else float("nan")
+        else:  # converged map extrapolated to 100 s
+            d, _, cv = over_100s(next(Ys), 7.6)
+            d = d if cv < 1e-6 else float("nan")
+        out.setdefault(vn, {}).setdefault(tab, {}).setdefault(inp, {})[col] = d
     return out
 
 

@@ -49,9 +49,9 @@ def test_variants_change_the_rates():
 
 
 def test_rk4_trajectory_matches_geoswim_dp8():
-    """Cycle-end states of the scratch RK4 (step <= 1 ms, O(h^4)) vs geoswim's DP8."""
+    """Cycle-end states of the scratch RK4 (step <= 2 ms, O(h^4)) vs geoswim's DP8."""
     f = 7.6
     Y = tv.simulate_rows([(tv.Variant(), (0.5, 1.0), f, 0.0, (1.0, 1.0))])[0]
     G = simulate(MagneticChain(m_t=(0.5, 1.0)), make_input("trans", 1.0, f),
                  np.arange(Y.shape[0]) / f, rtol=1e-10, atol=1e-12).states
-    np.testing.assert_allclose(Y, G, atol=1e-6)
+    np.testing.assert_allclose(Y, G, atol=3e-5)
