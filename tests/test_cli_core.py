@@ -100,3 +100,15 @@ def test_unwritable_or_invalid_outputs_fail_fast(capsys, args):
     code, _, err = run(capsys, *args)
     assert code == 2
     assert err.startswith("geoswim: error:")
+
+
+@pytest.mark.parametrize(
+    "args",
+    [("simulate", "purcell", "--cycles", "x"), ("nosuchcommand",), ("connection",),
+     ("magnetic", "simulate", "--links", "2", "--m", "abc", "--frequency", "1")],
+)
+def test_usage_errors_exit_2_without_traceback(capsys, args):
+    code, _, err = run(capsys, *args)
+    assert code == 2
+    assert "Traceback" not in err
+    assert "Error" in err

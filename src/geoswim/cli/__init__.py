@@ -47,15 +47,29 @@ for _name in _PLUGINS:
     _mod.register(app, magnetic_app)
 
 
+def _usage_errors() -> tuple[type[BaseException], ...]:
+    """Click's usage-error class and, where typer vendors its own click, that one too."""
+    found: list[type[BaseException]] = [click.exceptions.ClickException]
+    try:
+        from typer._click.exceptions import ClickException as vendored
+    except ImportError:  # a typer that uses click itself
+        return tuple(found)
+    found.append(vendored)
+    return tuple(found)
+
+
+_USAGE_ERRORS = _usage_errors()
+
+
 def main(argv: list[str] | None = None) -> None:
     """Entry point of the ``geoswim`` script."""
     os.environ.setdefault("MPLBACKEND", "Agg")  # the command line draws to files only
     try:
         rv = app(args=argv, standalone_mode=False)
-    except click.exceptions.ClickException as exc:
-        exc.show()
-        sys.exit(exc.exit_code)
-    except click.exceptions.Abort:
+    except _USAGE_ERRORS as exc:
+        exc.show()  # type: ignore[attr-defined]
+        sys.exit(getattr(exc, "exit_code", 2))
+    except (click.exceptions.Abort, KeyboardInterrupt):
         print("geoswim: aborted", file=sys.stderr)
         sys.exit(130)
     except GeoswimError as exc:
