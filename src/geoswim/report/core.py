@@ -47,6 +47,9 @@ def item(name: str, title: str):
 def reproduce(out: Path, *, quick: bool = False, only: list[str] | None = None,
               progress: Callable[[str], None] = print) -> dict:
     """Run every registered item into ``out`` and write ``index.html`` and ``summary.json``."""
+    import matplotlib
+
+    matplotlib.use("Agg")  # the report draws to files; items import pyplot after this
     from . import items as _items  # noqa: F401  (registers the items)
 
     out.mkdir(parents=True, exist_ok=True)

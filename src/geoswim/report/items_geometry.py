@@ -12,20 +12,12 @@ from ..geometry import body_velocity_integrals, curvature_grid, sigma_min_grid
 from .core import ItemResult, item
 
 
-def _plt():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
 @item("fig3.2", "Fig. 3.2: minimum singular value of the controllability Lie algebra")
 def fig3_2(out: Path, quick: bool) -> ItemResult:
+    import matplotlib.pyplot as plt
+
     from ..geometry.plot import plot_sigma_min
 
-    plt = _plt()
     n = 113 if quick else 241
     res = sigma_min_grid(swimmer3d(), n)
     s, z = res.summary(), res.zero_set()
@@ -55,9 +47,10 @@ def fig3_2(out: Path, quick: bool) -> ItemResult:
 
 @item("fig3.3", "Fig. 3.3: connection curvature functions of the 3D swimmer")
 def fig3_3(out: Path, quick: bool) -> ItemResult:
+    import matplotlib.pyplot as plt
+
     from ..geometry.plot import plot_curvature
 
-    plt = _plt()
     n = 31 if quick else 101
     ds = curvature_grid(swimmer3d(), n, form="lie")
     files = []
@@ -87,9 +80,10 @@ def fig3_3(out: Path, quick: bool) -> ItemResult:
 
 @item("fig3.4", "Fig. 3.4: translation gait over the curvature functions")
 def fig3_4(out: Path, quick: bool) -> ItemResult:
+    import matplotlib.pyplot as plt
+
     from ..geometry.plot import plot_curvature
 
-    plt = _plt()
     chain = swimmer3d()
     gait = get_gait("translation")
     ds = curvature_grid(chain, 31 if quick else 101, form="lie")

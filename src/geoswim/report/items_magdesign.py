@@ -18,15 +18,8 @@ def _save(fig, out: Path, name: str) -> str:
     return name
 
 
-def _agg() -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-
-
 @item("fig4.7", "Fig. 4.7: perturbation theory against simulation")
 def fig4_7(out: Path, quick: bool) -> ItemResult:
-    _agg()
     from ..magnetic.design.perturbation import expand, simulate_cycles, three_link
     from ..magnetic.design.plot import plot_frequency
 
@@ -59,7 +52,6 @@ def fig4_7(out: Path, quick: bool) -> ItemResult:
 
 @item("opt3link", "Sec. 4.4.1: optimal magnetisation ratios of the three-link swimmer")
 def opt3link(out: Path, quick: bool) -> ItemResult:
-    _agg()
     from ..magnetic.design.optimize import DEFAULT_OMEGA, asymptotic_optimum, brute_force
     from ..magnetic.design.plot import plot_landscape
 
@@ -93,7 +85,6 @@ def opt3link(out: Path, quick: bool) -> ItemResult:
 
 @item("fig4.8", "Fig. 4.8: curl J of the two-link swimmer with the limit cycle")
 def fig4_8(out: Path, quick: bool) -> ItemResult:
-    _agg()
     from ..gaits import ellipse
     from ..magnetic.design import decoupling as dc
     from ..magnetic.design.optimize import DEFAULT_OMEGA
@@ -138,7 +129,6 @@ def fig4_8(out: Path, quick: bool) -> ItemResult:
 
 @item("fig4.9", "Fig. 4.9: inverse-designed field input")
 def fig4_9(out: Path, quick: bool) -> ItemResult:
-    _agg()
     from ..gaits import ellipse
     from ..magnetic.design.inverse import design_field, optimise_loop, simulate_design
     from ..magnetic.design.plot import plot_inverse

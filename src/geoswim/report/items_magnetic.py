@@ -38,15 +38,6 @@ F_THESIS = 7.6  # Hz, the thesis's operating frequency
 DIAG = "docs/magnetic_thesis_comparison.md"
 
 
-def _plt():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
 def _chain(**kw) -> MagneticChain:
     return MagneticChain(m_t=M_TWO, **kw)
 
@@ -58,7 +49,8 @@ def _xi_is_cn_chain() -> MagneticChain:
 
 @item("fig4.2", "Fig. 4.2: frequency sweep of the two-link magnetic swimmer")
 def fig4_2(out: Path, quick: bool) -> ItemResult:
-    plt = _plt()
+    import matplotlib.pyplot as plt
+
     if quick:
         fr = np.concatenate([np.arange(1.0, 12.0, 1.0), [15, 20, 30, 50, 75, 100]])
         cycles = 30
@@ -120,7 +112,8 @@ def fig4_2(out: Path, quick: bool) -> ItemResult:
 
 @item("fig4.3", "Fig. 4.3: limit cycle from random initial orientations")
 def fig4_3(out: Path, quick: bool) -> ItemResult:
-    plt = _plt()
+    import matplotlib.pyplot as plt
+
     ch = _chain()
     field = make_input("trans", 1.0, F_THESIS)
     lc = limit_cycle(ch, field)
@@ -175,7 +168,8 @@ def fig4_3(out: Path, quick: bool) -> ItemResult:
 
 @item("fig4.4", "Fig. 4.4: translation trajectory of the two-link swimmer")
 def fig4_4(out: Path, quick: bool) -> ItemResult:
-    plt = _plt()
+    import matplotlib.pyplot as plt
+
     ch = _chain()
     T = 20.0 if quick else 100.0
     t = np.linspace(0, T, int(T * F_THESIS * 20) + 1)
@@ -210,7 +204,8 @@ def fig4_4(out: Path, quick: bool) -> ItemResult:
 
 @item("fig4.5", "Fig. 4.5: rectangle by switching")
 def fig4_5(out: Path, quick: bool) -> ItemResult:
-    plt = _plt()
+    import matplotlib.pyplot as plt
+
     ch = _chain()
     w, h = (2.0, 1.0) if quick else (4.0, 2.0)
     res = rectangle(ch, w, h, frequency=F_THESIS, samples_per_cycle=4 if quick else 10)
@@ -258,7 +253,8 @@ def fig4_5(out: Path, quick: bool) -> ItemResult:
 
 @item("fig4.6", "Fig. 4.6: circle and turn in place")
 def fig4_6(out: Path, quick: bool) -> ItemResult:
-    plt = _plt()
+    import matplotlib.pyplot as plt
+
     ch = _chain()
     res = {r: circle(ch, ratio=r, frequency=F_THESIS) for r in (20.0, 200.0)}
     fig, axes = plt.subplots(1, 2, figsize=(10, 4.5))
@@ -390,7 +386,8 @@ def _simulated_turning_time(ch: MagneticChain, theta_star: float, t_max: float) 
 
 @item("fig4.13", "Fig. 4.13: single-link turning time against magnetisation")
 def fig4_13(out: Path, quick: bool) -> ItemResult:
-    plt = _plt()
+    import matplotlib.pyplot as plt
+
     target = math.pi / 2 - 0.05
     h = np.linspace(0.25, 4.0, 6 if quick else 16)
     chains = [MagneticChain(m_t=(1.0,), magnetization=v) for v in h]

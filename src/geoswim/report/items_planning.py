@@ -16,18 +16,10 @@ from ..simulate import simulate
 from .core import ItemResult, item
 
 
-def _plt():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
 @item("fig3.6-3.8", "Figs. 3.6-3.8: rotation gaits")
 def fig3_6_8(out: Path, quick: bool) -> ItemResult:
-    plt = _plt()
+    import matplotlib.pyplot as plt
+
     lib = default_library(steps_per_cycle=16 if quick else 40)
     names = ["rotate-x", "rotate-y", "rotate-z", "rotate-x-ellipse", "rotate-z-ellipse"]
     ds = calibrate(lib, scales=(1.0,) if quick else (0.25, 0.5, 0.75, 1.0), names=names)
@@ -82,7 +74,8 @@ def fig3_6_8(out: Path, quick: bool) -> ItemResult:
 
 @item("fig3.9", "Fig. 3.9: translation from the averaged-body-frame initial attitude")
 def fig3_9(out: Path, quick: bool) -> ItemResult:
-    plt = _plt()
+    import matplotlib.pyplot as plt
+
     chain = swimmer3d()
     gait = get_gait("translation")
     steps = 40 if quick else 100
@@ -128,7 +121,8 @@ def fig3_9(out: Path, quick: bool) -> ItemResult:
 
 @item("fig3.12", "Fig. 3.12: simulated side of the robot comparison")
 def fig3_12(out: Path, quick: bool) -> ItemResult:
-    plt = _plt()
+    import matplotlib.pyplot as plt
+
     L = 0.07
     steps = 30 if quick else 100
     gait = get_gait("translation")

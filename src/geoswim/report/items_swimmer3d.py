@@ -14,9 +14,6 @@ from .core import ItemResult, item
 
 @item("fig3.5", "Fig. 3.5: 200 cycles of the translation gait (Eq. 3.19-3.20)")
 def fig3_5(out: Path, quick: bool) -> ItemResult:
-    import matplotlib
-
-    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     cycles = 200
