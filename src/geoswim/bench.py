@@ -56,7 +56,7 @@ def _best(fn: Callable[[], object], repeat: int) -> tuple[float, object]:
 def _case(name: str, fast_s: float, base_s: float, err: float, base_err: float, **extra) -> dict:
     return {"name": name, "seconds": fast_s, "baseline_seconds": base_s,
             "speedup": base_s / fast_s, "max_error": err, "baseline_max_error": base_err,
-            **extra}
+            "load_average": os.getloadavg()[0], **extra}
 
 
 def _two_link(ratio: float, frequency: float):
@@ -114,6 +114,29 @@ def magnetic_single(quick: bool) -> dict:
                  float(np.abs(yb - ref).max()), cycles=cycles, rtol=rtol, reference=ref_name)
 
 
+def _compiled_grid(ratios: np.ndarray, freqs: np.ndarray, cycles: int, rtol: float,
+                   atol: float) -> np.ndarray:
+    """Final states of the two-link trajectories ``(ratios[b], freqs[b])`` after ``cycles``
+    periods, with the chains and fields built and packed once per distinct value."""
+    from .magnetic.integrate import integrate_batch
+
+    ur, ri = np.unique(ratios, return_inverse=True)
+    uf, fi = np.unique(freqs, return_inverse=True)
+    chains = [_two_link(r, 1.0)[0] for r in ur]
+    scales = {(c.T_m, c.field_scale) for c in chains}
+    if len(scales) != 1:
+        raise RuntimeError("benchmark chains must share their time and field scales")
+    Tm, Bs = scales.pop()
+    P = np.stack([c.nondim().packed() for c in chains])[ri]
+    segs = np.stack([_two_link(1.0, f)[1].segments(Tm, Bs) for f in uf])[fi]
+    t_end = (cycles / freqs / Tm).reshape(-1, 1)
+    Y, status, _ = integrate_batch(P, segs, np.zeros((ratios.size, 4)), t_end, rtol=rtol,
+                                   atol=atol, method="DP8", n_links=2)
+    if np.any(status != 0):
+        raise RuntimeError(f"{int(np.sum(status != 0))} benchmark trajectories failed")
+    return Y[:, 0]
+
+
 def magnetic_batch(quick: bool) -> dict:
     import numba
 
@@ -121,32 +144,40 @@ def magnetic_batch(quick: bool) -> dict:
     n_sample = 3 if quick else 100
     rtol, atol, cycles = 1e-6, 1e-8, 20
     F, R = np.meshgrid(np.linspace(1, 100, n_f), np.geomspace(0.1, 10, n_r), indexing="ij")
-    F, R = F.ravel(), R.ravel()
+    F, R = F.ravel(), R.ravel()  # frequency-major: all the costly 1 Hz trajectories first
     rng = np.random.default_rng(2026)
-    order = rng.permutation(F.size)  # interleave cheap and costly trajectories across threads
-    F, R = F[order], R[order]
-    pairs = [_two_link(r, f) for f, r in zip(F, R, strict=True)]
-    chains = [p[0] for p in pairs]
-    fields = [p[1] for p in pairs]
-    t_end = np.array([cycles / f / c.T_m for f, c in zip(F, chains, strict=True)])
-    _compiled_final(chains[:2], fields[:2], t_end[:2], rtol, atol)
+    # the baseline sample: positions drawn in a seeded permutation of the grid (kept from the
+    # first version of this case, which also ran the batch in that order)
+    order = rng.permutation(F.size)
+    sample = order[rng.choice(F.size, n_sample, replace=False)]
+    _compiled_grid(R[:2], F[:2], cycles, rtol, atol)
     threads = numba.get_num_threads()
-    timings = {}
-    for nt in sorted({1, min(2, numba.config.NUMBA_NUM_THREADS), threads}):
-        numba.set_num_threads(nt)
-        timings[nt], Y = _best(lambda: _compiled_final(chains, fields, t_end, rtol, atol), 1)
+    counts = sorted({1, min(2, numba.config.NUMBA_NUM_THREADS), threads})
+    runs: dict[int, list[float]] = {nt: [] for nt in counts}
+    loads: dict[int, list[float]] = {nt: [] for nt in counts}
+    for _ in range(1 if quick else 3):  # interleaved, so load changes hit every count alike
+        for nt in counts:
+            numba.set_num_threads(nt)
+            s, Y = _best(lambda: _compiled_grid(R, F, cycles, rtol, atol), 1)
+            runs[nt].append(s)
+            loads[nt].append(os.getloadavg()[0])
     numba.set_num_threads(threads)
-    sample = rng.choice(F.size, n_sample, replace=False)
+    timings = {nt: min(v) for nt, v in runs.items()}
+
+    def baseline(i: int) -> np.ndarray:
+        c, f = _two_link(R[i], F[i])
+        return _scipy_final(c, f, cycles / F[i] / c.T_m, rtol, atol)
+
     t0 = time.perf_counter()
-    Yb = np.array([_scipy_final(chains[i], fields[i], t_end[i], rtol, atol) for i in sample])
+    Yb = np.array([baseline(i) for i in sample])
     base_s = (time.perf_counter() - t0) * F.size / n_sample
-    ref = _compiled_final([chains[i] for i in sample], [fields[i] for i in sample],
-                          t_end[sample], 1e-12, 1e-14)
+    ref = _compiled_grid(R[sample], F[sample], cycles, 1e-12, 1e-14)
     fast_s = min(timings.values())
     scaling = timings[1] / timings[2] if 2 in timings else None
     return _case("magnetic_batch", fast_s, base_s, float(np.abs(Y[sample] - ref).max()),
                  float(np.abs(Yb - ref).max()), trajectories=int(F.size), cycles=cycles,
                  rtol=rtol, baseline_sample=n_sample, seconds_by_threads=timings,
+                 runs_by_threads=runs, load_by_threads=loads,
                  speedup_2_vs_1_threads=scaling,
                  reference="compiled DP8 rtol 1e-12 on the baseline sample")
 
@@ -286,16 +317,17 @@ def run_all(quick: bool = False, compile: bool = True, cases: list[str] | None =
 
 def table(result: dict) -> str:
     """A Markdown table of the cases, then the memory and compile lines."""
-    lines = ["| case | geoswim [s] | SciPy [s] | speedup | geoswim error | SciPy error |",
-             "|---|---:|---:|---:|---:|---:|"]
+    lines = ["| case | geoswim [s] | SciPy [s] | speedup | geoswim error | SciPy error | load |",
+             "|---|---:|---:|---:|---:|---:|---:|"]
     for c in result["cases"]:
         lines.append(f"| {c['name']} | {c['seconds']:.4g} | {c['baseline_seconds']:.4g} | "
                      f"{c['speedup']:.0f}x | {c['max_error']:.2e} | "
-                     f"{c['baseline_max_error']:.2e} |")
+                     f"{c['baseline_max_error']:.2e} | {c['load_average']:.2f} |")
     for c in result["cases"]:
         if c.get("speedup_2_vs_1_threads"):
             lines.append(f"\n{c['name']}: 2 threads vs 1: {c['speedup_2_vs_1_threads']:.2f}x "
-                         f"({json.dumps(c['seconds_by_threads'])})")
+                         f"(best of {json.dumps(c['runs_by_threads'])} s; 1-min load after "
+                     f"each run {json.dumps(c['load_by_threads'])})")
     m = result.get("sweep_memory")
     if m:
         lines.append(f"\nsweep of {m['points']:,} points: {m['seconds']:.1f} s, peak RSS "

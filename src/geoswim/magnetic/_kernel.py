@@ -6,6 +6,12 @@ preallocated work arrays.  Packed parameters ``P`` (see ``NondimChain.packed``):
 
 Field segments ``seg[k] = (t_start, ax, ay, bx, by, omega, phx, phy, phi0, w_rot)`` encode
 ``B(t) = R(phi0 + w_rot t) (a + b * sin(omega t + ph))`` componentwise (Eq. 4.9-4.10).
+
+:func:`rates` dispatches: the two-link chain without cargo (the sweeps' and benchmarks' case)
+takes the closed-form :func:`rates_two_link` (scalars only, one ``sin``/``cos`` per angle);
+everything else the general :func:`rates_uniform`.  The per-step helpers allocate nothing and
+are compiled with ``_nrt=False``: no array reference counting at their calls, which otherwise
+cost about as much as the two-link right-hand side itself (numba issue #2350).
 """
 
 from __future__ import annotations
@@ -17,12 +23,19 @@ from numba import njit
 SEG_COLS = 10
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def field_at(t, seg, k):
     """``(Bx, By)`` of segment ``k`` at time ``t``."""
+    ux = seg[k, 1]
+    uy = seg[k, 2]
+    # a zero amplitude or rotation contributes exactly nothing: skip its sin/cos
+    if seg[k, 3] != 0.0:
+        ux += seg[k, 3] * math.sin(seg[k, 5] * t + seg[k, 6])
+    if seg[k, 4] != 0.0:
+        uy += seg[k, 4] * math.sin(seg[k, 5] * t + seg[k, 7])
+    if seg[k, 8] == 0.0 and seg[k, 9] == 0.0:
+        return ux, uy
     ang = seg[k, 8] + seg[k, 9] * t
-    ux = seg[k, 1] + seg[k, 3] * math.sin(seg[k, 5] * t + seg[k, 6])
-    uy = seg[k, 2] + seg[k, 4] * math.sin(seg[k, 5] * t + seg[k, 7])
     c = math.cos(ang)
     s = math.sin(ang)
     return c * ux - s * uy, s * ux + c * uy
@@ -158,3 +171,85 @@ def rates_uniform(q, bx, by, P, N, A, Q, W, out):
         for k in range(i + 1, n):
             v -= A[k, i] * out[k]
         out[i] = v / A[i, i]
+
+
+@njit(cache=True, _nrt=False)
+def rates_two_link(q, bx, by, P, out):
+    """``out = q'`` for a two-link chain without cargo, in closed form.
+
+    With ``w = l_1 n_1`` and each link's resistance split as ``K_i = [[Kp_i, k_i], [k_i^T,
+    kth_i]]`` (``Kp_i = l_i (c_t t_i t_i^T + c_n n_i n_i^T)``, ``k_i = c_n l_i^2/2 n_i``,
+    ``kth_i = c_n l_i^3/3``), ``A = sum_i J_i^T K_i J_i`` has the blocks (rows ``p, theta``)
+
+        Pp = Kp_1 + Kp_2,   C = [k_1 + Kp_2 w, k_2],
+        D  = [[kth_1 + w^T Kp_2 w, w^T k_2], [w^T k_2, kth_2]].
+
+    The generalised force ``Q = (0, 0, tau_1 + s, tau_2 - s)`` (``tau_i = M_i x B``,
+    ``s = alpha_2 (theta_2 - theta_1 - phi_2)``) has no translational part, so block
+    elimination gives ``theta' = S^-1 Q_theta`` with the Schur complement
+    ``S = D - C^T Pp^-1 C`` and ``p' = -Pp^-1 C theta'`` (all 2x2, SPD).
+    """
+    c1 = math.cos(q[2])
+    s1 = math.sin(q[2])
+    c2 = math.cos(q[3])
+    s2 = math.sin(q[3])
+    l1, l2 = P[0], P[1]
+    ct1, ct2, cn1, cn2 = P[2], P[3], P[4], P[5]
+    # link resistances: translational block, coupling, rotation
+    a1 = l1 * ct1
+    b1 = l1 * cn1
+    xx1 = a1 * c1 * c1 + b1 * s1 * s1
+    yy1 = a1 * s1 * s1 + b1 * c1 * c1
+    xy1 = (a1 - b1) * c1 * s1
+    a2 = l2 * ct2
+    b2 = l2 * cn2
+    xx2 = a2 * c2 * c2 + b2 * s2 * s2
+    yy2 = a2 * s2 * s2 + b2 * c2 * c2
+    xy2 = (a2 - b2) * c2 * s2
+    h1 = cn1 * l1 * l1 / 2
+    h2 = cn2 * l2 * l2 / 2
+    wx = -l1 * s1
+    wy = l1 * c1
+    kw_x = xx2 * wx + xy2 * wy  # Kp_2 w
+    kw_y = xy2 * wx + yy2 * wy
+    # blocks of A
+    pxx = xx1 + xx2
+    pyy = yy1 + yy2
+    pxy = xy1 + xy2
+    cx1 = -h1 * s1 + kw_x
+    cy1 = h1 * c1 + kw_y
+    cx2 = -h2 * s2
+    cy2 = h2 * c2
+    d11 = cn1 * l1 * l1 * l1 / 3 + wx * kw_x + wy * kw_y
+    d12 = wx * cx2 + wy * cy2
+    d22 = cn2 * l2 * l2 * l2 / 3
+    # Pp^-1 C
+    det = pxx * pyy - pxy * pxy
+    ex1 = (pyy * cx1 - pxy * cy1) / det
+    ey1 = (pxx * cy1 - pxy * cx1) / det
+    ex2 = (pyy * cx2 - pxy * cy2) / det
+    ey2 = (pxx * cy2 - pxy * cx2) / det
+    s11 = d11 - (cx1 * ex1 + cy1 * ey1)
+    s12 = d12 - (cx1 * ex2 + cy1 * ey2)
+    s22 = d22 - (cx2 * ex2 + cy2 * ey2)
+    # generalised forces on the angles
+    spring = P[11] * (q[3] - q[2] - P[13])
+    q1 = (P[6] * c1 - P[8] * s1) * by - (P[6] * s1 + P[8] * c1) * bx + spring
+    q2 = (P[7] * c2 - P[9] * s2) * by - (P[7] * s2 + P[9] * c2) * bx - spring
+    dets = s11 * s22 - s12 * s12
+    w1 = (s22 * q1 - s12 * q2) / dets
+    w2 = (s11 * q2 - s12 * q1) / dets
+    out[0] = -(ex1 * w1 + ex2 * w2)
+    out[1] = -(ey1 * w1 + ey2 * w2)
+    out[2] = w1
+    out[3] = w2
+
+
+@njit(cache=True, _nrt=False)
+def rates(q, bx, by, P, N, A, Q, W, out):
+    """``out = q'``: :func:`rates_two_link` for two links without cargo, else
+    :func:`rates_uniform` (same arguments)."""
+    if N == 2 and P[14] == 0.0:
+        rates_two_link(q, bx, by, P, out)
+    else:
+        rates_uniform(q, bx, by, P, N, A, Q, W, out)

@@ -9,8 +9,10 @@ the requested times come from the dense output, never from forcing steps onto th
 only times steps are forced to hit are the field's switching instants.
 
 :func:`integrate_batch` runs many trajectories (different parameters, fields, initial states,
-output times) in one call, in parallel over cores with ``numba.prange``; the right-hand side
-(``_kernel.rates_uniform``) works in preallocated arrays, so a step allocates nothing.
+output times) in one call, in parallel over cores (``numba.prange`` workers pulling
+trajectories from a shared atomic counter: dynamic scheduling); the right-hand side
+(``_kernel.rates``, closed form for two links) works in preallocated arrays, so a step
+allocates nothing.
 :func:`solve_ivp_reference` is the SciPy path, for user callables, non-uniform fields and
 verification.
 """
@@ -20,14 +22,17 @@ from __future__ import annotations
 import itertools
 import math
 
+import numba
 import numpy as np
-from numba import njit, prange
+from numba import njit, prange, types
+from numba.core import cgutils
+from numba.extending import intrinsic
 from numpy.typing import ArrayLike, NDArray
 from scipy.integrate import DOP853, RK45, solve_ivp
 
 from ..errors import GeoswimError
 from . import dynamics
-from ._kernel import SEG_COLS, field_at, rates_uniform
+from ._kernel import SEG_COLS, field_at, rates
 from .model import NondimChain
 
 __all__ = ["METHODS", "integrate_batch", "solve_ivp_reference"]
@@ -54,10 +59,10 @@ _E58 = np.ascontiguousarray(DOP853.E5, dtype=float)
 _D8 = np.ascontiguousarray(DOP853.D, dtype=float)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _rhs(t, y, P, N, seg, k, A, Q, W, out):
     bx, by = field_at(t, seg, k)
-    rates_uniform(y, bx, by, P, N, A, Q, W, out)
+    rates(y, bx, by, P, N, A, Q, W, out)
 
 
 @njit(cache=True)
@@ -270,22 +275,89 @@ def _integrate_one(method, y0, t0, t_eval, P, N, seg, nseg, rtol, atol, max_step
     return 0, nfev
 
 
+@intrinsic
+def _fetch_add(typingctx, counter):
+    """Atomically ``counter[0] += 1``; returns the old value (LLVM ``atomicrmw add``)."""
+    if not (isinstance(counter, types.Array) and counter.dtype == types.int64):
+        return None
+
+    def codegen(context, builder, sig, args):
+        ary = context.make_array(sig.args[0])(context, builder, args[0])
+        ptr = cgutils.get_item_pointer(context, builder, sig.args[0], ary,
+                                       [context.get_constant(types.intp, 0)])
+        return builder.atomic_rmw("add", ptr, context.get_constant(types.int64, 1), "seq_cst")
+
+    return types.int64(counter), codegen
+
+
 @njit(cache=True, parallel=True)
-def _batch(method, Y0, T0, TE, PP, N, SEG, NSEG, rtol, atol, max_steps, OUT, STATUS, NFEV):
-    for b in prange(Y0.shape[0]):
-        st, nf = _integrate_one(method, Y0[b], T0[b], TE[b], PP[b], N, SEG[b], NSEG[b], rtol,
-                                atol, max_steps, OUT[b])
-        STATUS[b] = st
-        NFEV[b] = nf
+def _batch(method, Y0, T0, TE, PP, N, SEG, NSEG, rtol, atol, max_steps, OUT, STATUS, NFEV,
+           workers, nxt):
+    """Dynamic scheduling: ``workers`` workers (one per thread), each taking the next
+    trajectory from the shared atomic counter ``nxt[0]`` (zero on entry), so trajectories
+    whose costs differ by 10x (1 Hz vs 100 Hz) or a core slowed by other processes never
+    leave a thread idle while work remains (``prange`` alone splits the index range
+    statically)."""
+    B = Y0.shape[0]
+    for _ in prange(workers):
+        b = _fetch_add(nxt)
+        while b < B:
+            st, nf = _integrate_one(method, Y0[b], T0[b], TE[b], PP[b], N, SEG[b], NSEG[b],
+                                    rtol, atol, max_steps, OUT[b])
+            STATUS[b] = st
+            NFEV[b] = nf
+            b = _fetch_add(nxt)
 
 
 def _broadcast(name: str, a: ArrayLike, B: int, shape: tuple[int, ...]) -> Array:
+    """``a`` as a fresh writable C-ordered ``(B, *shape)`` array (one compiled signature)."""
     arr = np.asarray(a, dtype=float)
     if arr.shape == shape:
         arr = np.broadcast_to(arr, (B, *shape))
     if arr.shape != (B, *shape):
         raise GeoswimError(f"{name} must have shape {shape} or {(B, *shape)}, got {arr.shape}")
-    return np.ascontiguousarray(arr)
+    return np.array(arr, dtype=float, order="C")
+
+
+def _segment_tables(segments: ArrayLike | list) -> Array | list[Array]:
+    """The segment tables: one ``(b, S, 10)`` array when they share a shape, else a list."""
+    if not isinstance(segments, list):
+        arr = np.asarray(segments, dtype=float)
+        if arr.ndim not in (2, 3):
+            raise GeoswimError("field segments must be finite rows of 10 numbers")
+        return arr[None] if arr.ndim == 2 else arr
+    tables = [np.asarray(s, dtype=float) for s in segments]
+    if not tables:
+        raise GeoswimError("need at least one field segment table")
+    if tables[0].ndim == 2 and all(t.shape == tables[0].shape for t in tables):
+        return np.stack(tables)
+    return tables
+
+
+def _pad_segments(tables: Array | list[Array], B: int) -> tuple[Array, NDArray[np.int64]]:
+    """``(SEG, NSEG)``: the tables padded to a common length ``S``, ``(B, S, 10)``, and their
+    lengths; one table serves all ``B`` trajectories."""
+    if len(tables) not in (1, B):
+        raise GeoswimError(f"need 1 or {B} segment tables, got {len(tables)}")
+    bad = GeoswimError("field segments must be finite rows of 10 numbers")
+    if isinstance(tables, np.ndarray):
+        if tables.ndim != 3 or tables.shape[2] != SEG_COLS or \
+                not np.all(np.isfinite(tables[:, :, 1:])):
+            raise bad
+        SEG = np.array(np.broadcast_to(tables, (B, *tables.shape[1:])), order="C")
+        return SEG, np.full(B, tables.shape[1], dtype=np.int64)
+    if len(tables) == 1:
+        tables = tables * B
+    if any(s.ndim != 2 for s in tables):
+        raise bad
+    SEG = np.zeros((B, max(s.shape[0] for s in tables), SEG_COLS))
+    NSEG = np.zeros(B, dtype=np.int64)
+    for b, s in enumerate(tables):
+        if s.shape[1] != SEG_COLS or not np.all(np.isfinite(s[:, 1:])):
+            raise bad
+        SEG[b, : s.shape[0]] = s
+        NSEG[b] = s.shape[0]
+    return SEG, NSEG
 
 
 def integrate_batch(
@@ -328,24 +400,10 @@ def integrate_batch(
         raise GeoswimError("packed parameters have the wrong length for the number of links")
     Q0 = np.asarray(q0, dtype=float)
     TE = np.asarray(t_eval, dtype=float)
-    seg_list = [np.asarray(segments, dtype=float)] if not isinstance(segments, list) else \
-        [np.asarray(s, dtype=float) for s in segments]
+    tables = _segment_tables(segments)
     B = max(PP.shape[0], Q0.shape[0] if Q0.ndim == 2 else 1, TE.shape[0] if TE.ndim == 2 else 1,
-            len(seg_list) if seg_list[0].ndim == 2 else seg_list[0].shape[0])
-    if seg_list[0].ndim == 3:
-        seg_list = list(seg_list[0])
-    if len(seg_list) == 1:
-        seg_list = seg_list * B
-    if len(seg_list) != B:
-        raise GeoswimError(f"need 1 or {B} segment tables, got {len(seg_list)}")
-    S = max(s.shape[0] for s in seg_list)
-    SEG = np.zeros((B, S, SEG_COLS))
-    NSEG = np.zeros(B, dtype=np.int64)
-    for b, s in enumerate(seg_list):
-        if s.ndim != 2 or s.shape[1] != SEG_COLS or not np.all(np.isfinite(s[:, 1:])):
-            raise GeoswimError("field segments must be finite rows of 10 numbers")
-        SEG[b, : s.shape[0]] = s
-        NSEG[b] = s.shape[0]
+            len(tables))
+    SEG, NSEG = _pad_segments(tables, B)
     PP = _broadcast("params", PP[0] if PP.shape[0] == 1 else PP, B, (7 * N + 4,))
     Q0 = _broadcast("q0", Q0, B, (N + 2,))
     m = TE.shape[-1]
@@ -359,7 +417,8 @@ def integrate_batch(
     STATUS = np.zeros(B, dtype=np.int64)
     NFEV = np.zeros(B, dtype=np.int64)
     _batch(METHODS[method], Q0, T0, TE, PP, N, SEG, NSEG, float(rtol), float(atol),
-           int(max_steps), OUT, STATUS, NFEV)
+           int(max_steps), OUT, STATUS, NFEV, min(numba.get_num_threads(), B),
+           np.zeros(1, dtype=np.int64))
     return OUT, STATUS, NFEV
 
 
