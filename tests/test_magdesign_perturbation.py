@@ -8,24 +8,34 @@ import numpy as np
 import pytest
 
 from geoswim.magnetic import Cargo, MagneticChain
-from geoswim.magnetic.design import _dyn
+from geoswim.magnetic import dynamics as dyn
 from geoswim.magnetic.design import perturbation as pt
-from geoswim.magnetic.dynamics import control_affine
 
 W = 2 * math.pi * 7.6 * 0.1
 
 
-def test_complex_safe_dynamics_match_the_model():
+def test_dynamics_are_complex_safe_complex_step_equals_finite_differences():
+    """dynamics.py keeps complex angles complex (it replaced design/_dyn.py): the real part
+    is the real model and the complex-step Jacobian equals central differences, with m_n,
+    springs, rest angles and cargo."""
     rng = np.random.default_rng(1)
-    ch = MagneticChain(m_t=(1.0, 2.0, 0.5), m_n=(0.1, -0.2, 0.3), kappa=(0.02, 0.05),
-                       rest_angles=(0.1, -0.2), cargo=Cargo(0.3, 1.0))
-    nd = ch.nondim()
-    for _ in range(3):
-        th = rng.uniform(-np.pi, np.pi, 3)
-        f, G = control_affine(nd, np.r_[0.0, 0.0, th])
-        f2, G2 = _dyn.affine(nd, th)
-        np.testing.assert_allclose(f2, f, atol=1e-13)
-        np.testing.assert_allclose(G2, G, atol=1e-13)
+    for end in ("head", "tail"):
+        ch = MagneticChain(m_t=(1.0, 2.0, 0.5), m_n=(0.1, -0.2, 0.3), kappa=(0.02, 0.05),
+                           rest_angles=(0.1, -0.2), cargo=Cargo(0.3, 1.0, end=end))
+        nd = ch.nondim()
+        u = rng.normal(size=2)
+        for _ in range(3):
+            th = rng.uniform(-np.pi, np.pi, 3)
+            f, G = dyn.control_affine(nd, np.r_[0.0, 0.0, th])
+            f2, G2 = dyn.angle_affine(nd, th + 0j)
+            np.testing.assert_allclose(f2, f, atol=1e-13)
+            np.testing.assert_allclose(G2, G, atol=1e-13)
+            J = dyn.complex_step_jacobian(lambda t, nd=nd, u=u: dyn.angle_rates(nd, t, u), th)
+            h = 1e-6
+            fd = np.stack([(dyn.angle_rates(nd, th + h * e, u)
+                            - dyn.angle_rates(nd, th - h * e, u)) / (2 * h)
+                           for e in np.eye(3)], axis=-1)
+            np.testing.assert_allclose(J, fd, atol=1e-7)
 
 
 def test_hessian_matches_finite_differences_of_the_exact_jacobian():
@@ -34,7 +44,7 @@ def test_hessian_matches_finite_differences_of_the_exact_jacobian():
     h = 1e-5
 
     def jac(th):
-        return _dyn.jacobian(lambda t: _dyn.state_rates(nd, t, ex.u0), th)
+        return dyn.complex_step_jacobian(lambda t: dyn.angle_rates(nd, t, ex.u0), th)
 
     for k in range(3):
         e = np.zeros(3)

@@ -8,8 +8,10 @@ import math
 import matplotlib
 import numpy as np
 import pytest
+from scipy.linalg import expm
 
 from geoswim.cli import main
+from geoswim.errors import GeoswimError
 from geoswim.magnetic import (
     MagneticChain,
     calibrate_ratios,
@@ -24,6 +26,9 @@ from geoswim.magnetic import (
     turning_time,
     u_trans,
 )
+from geoswim.magnetic.analysis import make_input
+from geoswim.magnetic.design.perturbation import expand
+from geoswim.magnetic.fields import Harmonic, Switching, u_circle
 
 matplotlib.use("Agg")
 
@@ -136,3 +141,76 @@ def test_cli_bad_parameters_exit_2(args, capsys):
     code, _, err = _cli(["magnetic", "simulate", "--links", "2", *args], capsys)
     assert code == 2
     assert "geoswim: error:" in err
+
+
+@pytest.mark.parametrize("fld", [constant(1.0, 0.0), u_circle(1.0, 7.6),
+                                 Switching((0.1,), (u_trans(1.0, 7.6), u_trans(1.0, 3.8)))])
+def test_stroboscopic_map_refuses_fields_without_a_period(fld):
+    ch = MagneticChain(m_t=(0.5, 1.0))
+    with pytest.raises(GeoswimError, match="period"):
+        poincare_map(ch, fld, [0.0, 0.0])
+    with pytest.raises(GeoswimError, match="period"):
+        limit_cycle(ch, fld)
+
+
+@pytest.mark.parametrize("inp", ["constant", "circle", "turn"])
+def test_cli_limit_cycle_refuses_non_periodic_inputs(inp, capsys):
+    code, _, err = _cli(["magnetic", "limit-cycle", "--m", "0.5", "1", "--input", inp,
+                         "--frequency", "7.6"], capsys)
+    assert code == 2
+    assert "geoswim: error:" in err
+    assert "period" in err
+
+
+@pytest.mark.parametrize("m", [(1.0, 2.0), (0.5, 1.0, 0.2)])
+def test_one_direction_field_without_spring_is_neutral_the_map_is_the_identity(m):
+    """Without springs q' = G(q) e s(t) for u = e s(t): theta(t) is the flow of G e for the
+    time S(t) = int_0^t s, and S(T) = 0 for s = sin, so P = identity exactly: every
+    multiplier is 1, which is neutral, not stable (the old test |mu| < 1 passed on 1 - 3e-10)."""
+    ch = MagneticChain(m_t=m)
+    fld = make_input("sin", 1.0, 7.6)
+    th = np.random.default_rng(3).uniform(-np.pi, np.pi, (4, len(m)))
+    np.testing.assert_allclose(poincare_map(ch, fld, th), th, atol=1e-9)
+    lc = limit_cycle(ch, fld, theta0=th[0])
+    np.testing.assert_allclose(np.abs(lc.multipliers), 1.0, atol=1e-6)
+    assert lc.stability == "neutral"
+    assert not lc.stable
+    sprung = limit_cycle(MagneticChain(m_t=m, kappa=0.01), fld)
+    assert sprung.stability == "stable"
+    assert sprung.stable
+
+
+def test_cli_limit_cycle_reports_neutral(capsys):
+    code, out, _ = _cli(["magnetic", "limit-cycle", "--m", "1", "2", "--input", "sin",
+                         "--frequency", "7.6", "--json"], capsys)
+    assert code == 0
+    d = json.loads(out)
+    assert d["stability"] == "neutral"
+    assert d["stable"] is False
+
+
+def test_limit_cycle_refuses_unconverged_newton():
+    ch = MagneticChain(m_t=(0.5, 1.0))
+    with pytest.raises(GeoswimError, match="Newton did not find"):
+        limit_cycle(ch, u_trans(1.0, 7.6), theta0=[2.0, -1.0], settle_cycles=0,
+                    newton_steps=0)
+
+
+@pytest.mark.parametrize("m", [(0.5, 1.0), (1.0, 2.0, 0.5)])
+def test_floquet_multipliers_for_small_eps_are_eig_expm_aT(m):
+    """u = u0 + eps sin(w t) e: as eps -> 0 the cycle shrinks to the equilibrium theta0 of
+    u0 and the map's Jacobian to expm(a T) with a = dF_theta/dtheta there (the exact
+    complex-step linearisation of design.perturbation, T in units of T_m).  The cycle shifts
+    the Jacobian by O(eps^2) (even in eps: eps -> -eps is a half-period shift)."""
+    ch = MagneticChain(m_t=m, kappa=0.01)
+    f = 7.6
+    ex = expand(ch.nondim(), (1.0, 0.0), (0.0, 1.0))
+    expect = np.linalg.eigvals(expm(ex.a / (f * ch.T_m)))
+    expect = expect[np.argsort(-np.abs(expect))]
+    err = []
+    for eps in (1e-3, 2e-3):
+        fld = Harmonic(offset=(1.0, 0.0), amplitude=(0.0, eps), frequency=f)
+        lc = limit_cycle(ch, fld, theta0=ex.theta0)
+        err.append(np.max(np.abs(lc.multipliers - expect)))
+        assert err[-1] < 0.1 * eps**2
+    assert err[1] / err[0] == pytest.approx(4.0, rel=0.1)  # second order in eps

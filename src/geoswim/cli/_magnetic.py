@@ -6,8 +6,6 @@ Lengths are printed in units of the link length ``L`` and speeds in ``L`` per se
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import typer
 from typer.core import TyperCommand
@@ -51,7 +49,9 @@ class _MultiValueCommand(TyperCommand):
         return super().parse_args(ctx, out)
 
 
-def _chain(links: int, m: list[float], kappa: float, drag: float):
+def _chain(links: int, m: list[float], kappa: float, drag: float, amplitude: float = 1.0):
+    """The chain of ``--m``, ``--kappa``, ``--drag``, with the field amplitude [T] as its
+    field scale (which sets ``T_m``)."""
     from ..magnetic import MagneticChain
 
     if links < 1:
@@ -61,9 +61,12 @@ def _chain(links: int, m: list[float], kappa: float, drag: float):
     finite("--m", *m)
     finite("--kappa", kappa)
     finite("--drag", drag)
+    finite("--amplitude", amplitude)
     if kappa < 0:
         raise GeoswimError(f"--kappa must be >= 0, got {kappa}")
-    return MagneticChain(m_t=tuple(m), kappa=kappa, c_t=drag)
+    if not amplitude > 0:
+        raise GeoswimError(f"--amplitude must be > 0, got {amplitude}")
+    return MagneticChain(m_t=tuple(m), kappa=kappa, c_t=drag, field_scale=amplitude)
 
 
 def _field(input_: str, amplitude: float, frequency: float):
@@ -106,14 +109,11 @@ def register(app: typer.Typer, magnetic_app: typer.Typer) -> None:
         theta0: list[float] | None = THETA0, drag: float = DRAG, json: bool = JSON,
     ) -> None:
         """Simulate a chain under a field input; displacement per cycle after transients."""
-        from ..magnetic import MagneticChain
         from ..magnetic.analysis import steady_displacement
         from ..magnetic.simulate import simulate_batch
 
-        ch = _chain(links, m, kappa, drag)
-        ch = MagneticChain(m_t=ch.m_t, kappa=kappa, c_t=drag, field_scale=abs(amplitude)
-                           if math.isfinite(amplitude) and amplitude > 0 else 1.0)
         fld = _field(input, amplitude, frequency)
+        ch = _chain(links, m, kappa, drag, amplitude)
         if cycles < 1:
             raise GeoswimError(f"--cycles must be >= 1, got {cycles}")
         th0 = _theta0(theta0, links)
@@ -140,20 +140,15 @@ def register(app: typer.Typer, magnetic_app: typer.Typer) -> None:
         input: str = INPUT, amplitude: float = AMPL, drag: float = DRAG, json: bool = JSON,
     ) -> None:
         """Frequency sweep of the steady displacement per cycle and speed (Fig. 4.2)."""
-        from ..magnetic import MagneticChain
         from ..magnetic.analysis import frequency_sweep
 
-        _chain(links, m, kappa, drag)
+        ch = _chain(links, m, kappa, drag, amplitude)
         finite("--fmin", fmin)
         finite("--fmax", fmax)
-        finite("--amplitude", amplitude)
         if not (0 < fmin <= fmax):
             raise GeoswimError(f"need 0 < --fmin <= --fmax, got {fmin}, {fmax}")
         if points < 1 or cycles < 2:
             raise GeoswimError("--points must be >= 1 and --cycles >= 2")
-        if not amplitude > 0:
-            raise GeoswimError(f"--amplitude must be > 0, got {amplitude}")
-        ch = MagneticChain(m_t=tuple(m), kappa=kappa, c_t=drag, field_scale=amplitude)
         ds = frequency_sweep(ch, np.linspace(fmin, fmax, points), input=input,
                              amplitude=amplitude, cycles=cycles)
         res = {"T_m": ch.T_m, "frequency": ds.frequency.values,
@@ -173,23 +168,21 @@ def register(app: typer.Typer, magnetic_app: typer.Typer) -> None:
         frequency: float = typer.Option(..., "--frequency", help="Field frequency [Hz]."),
         theta0: list[float] | None = THETA0, drag: float = DRAG, json: bool = JSON,
     ) -> None:
-        """Fixed point of the stroboscopic map and its Floquet multipliers."""
-        from ..magnetic import MagneticChain
-        from ..magnetic.analysis import limit_cycle
+        """Fixed point of the stroboscopic map and its Floquet multipliers (periodic inputs
+        trans, sin, sin8 only; stability is stable, neutral or unstable)."""
+        from ..magnetic.analysis import field_period, limit_cycle
 
-        _chain(links, m, kappa, drag)
         fld = _field(input, amplitude, frequency)
-        if input in ("circle", "turn"):
-            raise GeoswimError("the rotating inputs are not periodic with the field period; "
-                               "use trans, constant, sin or sin8")
-        ch = MagneticChain(m_t=tuple(m), kappa=kappa, c_t=drag, field_scale=amplitude)
+        field_period(fld)  # constant, circle and turn have no stroboscopic map: exit 2
+        ch = _chain(links, m, kappa, drag, amplitude)
         lc = limit_cycle(ch, fld, theta0=_theta0(theta0, links))
         res = {"T_m": ch.T_m, "fixed_point": lc.fixed_point,
                "floquet_multipliers": [[float(z.real), float(z.imag)] for z in lc.multipliers],
                "floquet_moduli": np.abs(lc.multipliers), "stable": lc.stable,
+               "stability": lc.stability,
                "displacement_per_cycle": lc.displacement_per_cycle, "residual": lc.residual}
         if json:
             emit_json(res)
         else:
             print(f"fixed point = {lc.fixed_point} rad; |multipliers| = "
-                  f"{np.abs(lc.multipliers)}; stable = {lc.stable}")
+                  f"{np.abs(lc.multipliers)}; stability = {lc.stability}")

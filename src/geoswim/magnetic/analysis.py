@@ -21,7 +21,7 @@ import xarray as xr
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import GeoswimError
-from .fields import Harmonic, constant, sinusoid, u_circle, u_trans
+from .fields import Harmonic, Rotated, UniformField, constant, sinusoid, u_circle, u_trans
 from .model import TABLE_4_1, MagneticChain
 from .simulate import simulate_batch
 
@@ -30,6 +30,7 @@ __all__ = [
     "LimitCycle",
     "basin",
     "displacement_per_cycle",
+    "field_period",
     "floquet_vs_ratio",
     "frequency_sweep",
     "limit_cycle",
@@ -147,16 +148,38 @@ def frequency_sweep(
     )
 
 
+def field_period(field: UniformField) -> float:
+    """The period ``T = 1/f`` [s] of a periodic field: a :class:`Harmonic` with
+    ``frequency > 0`` and no rotation (``rotation_rate = 0``), possibly rotated by a fixed
+    angle.  Anything else (a constant field, a rotating input, a switching schedule) has no
+    stroboscopic map, and a :class:`GeoswimError` says so."""
+    base = field
+    while isinstance(base, Rotated):
+        base = base.base
+    if not isinstance(base, Harmonic):
+        raise GeoswimError(f"the stroboscopic map needs a periodic field (sinusoidal, with a "
+                           f"period); a {type(base).__name__} field has none: use the inputs "
+                           "trans, sin or sin8")
+    if not base.frequency > 0:
+        raise GeoswimError("a constant field has no period, so no stroboscopic map or limit "
+                           "cycle: use the inputs trans, sin or sin8")
+    if base.rotation_rate != 0:
+        raise GeoswimError("a rotating field (circle, turn) is not periodic with the field "
+                           "period: use the inputs trans, sin or sin8")
+    return 1 / base.frequency
+
+
 def poincare_map(chain: MagneticChain, field: Harmonic, theta: ArrayLike, *,
                  periods: int = 1, rtol: float = 1e-11, atol: float = 1e-12) -> Array:
     """Stroboscopic map ``theta(0) -> theta(periods T)``, batched over ``theta (..., N)``.
 
     The angle dynamics do not depend on ``(x, y)`` (uniform field), so this map on the
-    orientations alone carries the limit cycle's stability.
+    orientations alone carries the limit cycle's stability.  The field must be periodic
+    (:func:`field_period`).
     """
+    T = field_period(field)
     th = np.asarray(theta, dtype=float)
     flat = th.reshape(-1, chain.n_links)
-    T = 1 / field.frequency
     Y = simulate_batch(chain, field, np.array([0.0, periods * T]), q0=flat, rtol=rtol,
                        atol=atol)
     return Y[:, -1, 2:].reshape(th.shape)
@@ -169,6 +192,11 @@ class LimitCycle:
     ``fixed_point``: angles [rad] at phase 0; ``multipliers``: Floquet multipliers (eigenvalues
     of the map's Jacobian ``jacobian``), sorted by modulus; ``displacement_per_cycle``
     ``(dx, dy)`` [L] on the cycle; ``residual``: ``|P(theta*) - theta*|``.
+
+    :attr:`stability` is ``"stable"`` when every ``|mu| < 1 - NEUTRAL_TOL``, ``"neutral"``
+    when the largest is within ``NEUTRAL_TOL`` of 1 (a continuum of cycles, e.g. a passive
+    link without spring: perturbations neither grow nor decay, up to the Jacobian's
+    finite-difference error, ~1e-10), ``"unstable"`` otherwise.
     """
 
     fixed_point: Array
@@ -177,9 +205,20 @@ class LimitCycle:
     displacement_per_cycle: Array
     residual: float
 
+    #: ``max|mu|`` within this of 1 counts as neutral.
+    NEUTRAL_TOL = 1e-6
+
+    @property
+    def stability(self) -> str:
+        mu = float(np.max(np.abs(self.multipliers)))
+        if mu < 1 - self.NEUTRAL_TOL:
+            return "stable"
+        return "neutral" if mu <= 1 + self.NEUTRAL_TOL else "unstable"
+
     @property
     def stable(self) -> bool:
-        return bool(np.all(np.abs(self.multipliers) < 1))
+        """Asymptotically stable (every ``|mu| < 1 - NEUTRAL_TOL``); neutral is not stable."""
+        return self.stability == "stable"
 
 
 def limit_cycle(
@@ -187,7 +226,13 @@ def limit_cycle(
     settle_cycles: int = 60, newton_steps: int = 8, fd_step: float = 1e-5, tol: float = 1e-10,
 ) -> LimitCycle:
     """Find the fixed point by settling then Newton on ``P(theta) - theta`` (Jacobian by
-    central differences of one batched integration), and its Floquet multipliers."""
+    central differences of one batched integration), and its Floquet multipliers.
+
+    The Newton step is the least-squares one, so neutral maps (``J - I`` singular) step along
+    the continuum of fixed points without blowing up.  Raises :class:`GeoswimError` for a
+    non-periodic field and when the residual is still above ``tol`` after ``newton_steps``.
+    """
+    T = field_period(field)
     N = chain.n_links
     th = np.zeros(N) if theta0 is None else np.asarray(theta0, dtype=float).reshape(N)
     if settle_cycles:
@@ -204,15 +249,19 @@ def limit_cycle(
         r = Pth - th
         if np.max(np.abs(r)) < tol:
             break
-        th = th - np.linalg.solve(J - np.eye(N), r)
+        th = th - np.linalg.lstsq(J - np.eye(N), r, rcond=None)[0]
         J, Pth = jac_and_value(th)
-    T = 1 / field.frequency
+    residual = float(np.max(np.abs(Pth - th)))
+    if not residual < tol:
+        raise GeoswimError(f"Newton did not find a fixed point of the stroboscopic map "
+                           f"(residual {residual:.3g} > {tol:g} after {newton_steps} steps): "
+                           "give more settle cycles, a closer theta0, or a larger tol")
     Y = simulate_batch(chain, field, np.array([0.0, T]), q0=th, rtol=1e-11, atol=1e-12)[0]
     mult = np.linalg.eigvals(J)
     mult = mult[np.argsort(-np.abs(mult))]
     return LimitCycle(fixed_point=th, multipliers=mult, jacobian=J,
                       displacement_per_cycle=(Y[-1, :2] - Y[0, :2]) / chain.L,
-                      residual=float(np.max(np.abs(Pth - th))))
+                      residual=residual)
 
 
 def floquet_vs_ratio(

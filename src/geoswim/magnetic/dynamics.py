@@ -25,6 +25,11 @@ this system are the force balance (Eq. 4.2a/4.5a), the torque balance about ``p_
 the spring torque on the restoring side (the corrected Eq. 4.2c/4.5c-d:
 ``sum_{i>=k} (tau_{i,h}^{p_k} + tau_{i,m}) = +alpha_k (theta_k - theta_{k-1} - phi_k)``).
 ``A`` is symmetric positive definite, so ``f = -A^-1 dU/dq`` and ``G = A^-1 [Q_Bx, Q_By]``.
+
+Every function of the angles is complex-safe (arrays take ``np.result_type(theta, float)``),
+so a complex step ``F(theta + i h e_k)`` gives ``dF/dtheta_k = Im F / h`` to machine precision
+(Squire & Trapp 1998, ``h =`` :data:`STEP`); :func:`complex_step_jacobian` does all ``N``
+steps in one batched call.  The design code (:mod:`.design`) differentiates these functions.
 """
 
 from __future__ import annotations
@@ -38,7 +43,11 @@ from ..errors import GeoswimError
 from .model import NondimChain
 
 __all__ = [
+    "STEP",
     "NonUniformField",
+    "angle_affine",
+    "angle_rates",
+    "complex_step_jacobian",
     "control_affine",
     "dissipation",
     "input_matrix",
@@ -55,6 +64,15 @@ __all__ = [
 
 Array = NDArray[np.float64]
 
+#: Complex-step size: ``Im F(theta + i STEP e_k) / STEP`` is ``dF/dtheta_k`` to rounding.
+STEP = 1e-30
+
+
+def _arr(x: ArrayLike) -> NDArray:
+    """``x`` as a float array, or a complex one if it is complex (complex-step safe)."""
+    a = np.asarray(x)
+    return a.astype(np.result_type(a, float), copy=False)
+
 
 @runtime_checkable
 class NonUniformField(Protocol):
@@ -66,7 +84,7 @@ class NonUniformField(Protocol):
 
 
 def _theta(nd: NondimChain, q: ArrayLike) -> tuple[Array, Array]:
-    q = np.asarray(q, dtype=float)
+    q = _arr(q)
     if q.shape[-1] != nd.n_links + 2:
         raise GeoswimError(f"state needs {nd.n_links + 2} entries, got {q.shape[-1]}")
     return q, q[..., 2:]
@@ -82,9 +100,9 @@ def link_points(nd: NondimChain, q: ArrayLike) -> Array:
 
 def link_jacobians(nd: NondimChain, theta: ArrayLike) -> Array:
     """``J_i``: ``(p_i', theta_i') = J_i q'``, shape ``(..., N, 3, N + 2)``."""
-    th = np.asarray(theta, dtype=float)
+    th = _arr(theta)
     N = nd.n_links
-    J = np.zeros((*th.shape[:-1], N, 3, N + 2))
+    J = np.zeros((*th.shape[:-1], N, 3, N + 2), dtype=th.dtype)
     nvec = np.stack([-np.sin(th), np.cos(th)], axis=-1) * nd.ell[:, None]  # l_j n_j
     for i in range(N):
         J[..., i, 0, 0] = 1.0
@@ -97,10 +115,10 @@ def link_jacobians(nd: NondimChain, theta: ArrayLike) -> Array:
 
 def link_resistance(nd: NondimChain, theta: ArrayLike) -> Array:
     """World-frame RFT resistance ``K_i`` about each link's start, shape ``(..., N, 3, 3)``."""
-    th = np.asarray(theta, dtype=float)
+    th = _arr(theta)
     c, s = np.cos(th), np.sin(th)
     ell, ct, cn = nd.ell, nd.ct, nd.cn
-    K = np.empty((*th.shape, 3, 3))
+    K = np.empty((*th.shape, 3, 3), dtype=th.dtype)
     K[..., 0, 0] = ell * (ct * c * c + cn * s * s)
     K[..., 1, 1] = ell * (ct * s * s + cn * c * c)
     K[..., 0, 1] = K[..., 1, 0] = ell * (ct - cn) * c * s
@@ -114,7 +132,7 @@ def _cargo_jacobian(nd: NondimChain, theta: Array) -> tuple[Array, int]:
     """Velocity Jacobian ``(2, N+2)`` of the cargo centre and the index of its link."""
     N = nd.n_links
     a = nd.cargo_drag[2]
-    Jc = np.zeros((*theta.shape[:-1], 2, N + 2))
+    Jc = np.zeros((*theta.shape[:-1], 2, N + 2), dtype=theta.dtype)
     Jc[..., 0, 0] = Jc[..., 1, 1] = 1.0
     n = np.stack([-np.sin(theta), np.cos(theta)], axis=-1)
     if nd.cargo_end == 1:  # centre p_1 - a t_1
@@ -128,7 +146,7 @@ def _cargo_jacobian(nd: NondimChain, theta: Array) -> tuple[Array, int]:
 
 def resistance_matrix(nd: NondimChain, theta: ArrayLike) -> Array:
     """Generalised resistance ``A = sum_i J_i^T K_i J_i`` (+ cargo), ``(..., N+2, N+2)``."""
-    th = np.asarray(theta, dtype=float)
+    th = _arr(theta)
     J = link_jacobians(nd, th)
     A = np.einsum("...iab,...ibc,...icd->...ad", np.swapaxes(J, -1, -2),
                   link_resistance(nd, th), J)
@@ -141,7 +159,7 @@ def resistance_matrix(nd: NondimChain, theta: ArrayLike) -> Array:
 
 def magnetic_moments(nd: NondimChain, theta: ArrayLike) -> Array:
     """World-frame moments ``M_i = m_t t_i + m_n n_i`` (Eq. 2.24), shape ``(..., N, 2)``."""
-    th = np.asarray(theta, dtype=float)
+    th = _arr(theta)
     c, s = np.cos(th), np.sin(th)
     return np.stack([nd.mt * c - nd.mn * s, nd.mt * s + nd.mn * c], axis=-1)
 
@@ -151,9 +169,9 @@ def input_matrix(nd: NondimChain, theta: ArrayLike) -> Array:
 
     The torque ``M_i x B = M_x B_y - M_y B_x`` (Eq. 2.27) acts on ``theta_i``.
     """
-    th = np.asarray(theta, dtype=float)
+    th = _arr(theta)
     M = magnetic_moments(nd, th)
-    Qm = np.zeros((*th.shape[:-1], nd.n_links + 2, 2))
+    Qm = np.zeros((*th.shape[:-1], nd.n_links + 2, 2), dtype=th.dtype)
     Qm[..., 2:, 0] = -M[..., 1]
     Qm[..., 2:, 1] = M[..., 0]
     return Qm
@@ -161,34 +179,56 @@ def input_matrix(nd: NondimChain, theta: ArrayLike) -> Array:
 
 def spring_energy(nd: NondimChain, theta: ArrayLike) -> Array:
     """``U = 1/2 sum_k alpha_k (theta_k - theta_{k-1} - phi_k)^2``."""
-    th = np.asarray(theta, dtype=float)
+    th = _arr(theta)
     phi = np.diff(th, axis=-1) - nd.rest[1:]
     return 0.5 * np.sum(nd.alpha[1:] * phi**2, axis=-1)
 
 
 def spring_force(nd: NondimChain, theta: ArrayLike) -> Array:
     """``-dU/dq`` (Hooke's law, Eq. 4.1, on both links of each joint), ``(..., N + 2)``."""
-    th = np.asarray(theta, dtype=float)
+    th = _arr(theta)
     tau = nd.alpha[1:] * (np.diff(th, axis=-1) - nd.rest[1:])
-    Q = np.zeros((*th.shape[:-1], nd.n_links + 2))
+    Q = np.zeros((*th.shape[:-1], nd.n_links + 2), dtype=th.dtype)
     Q[..., 3:] -= tau
     Q[..., 2:-1] += tau
     return Q
 
 
-def control_affine(nd: NondimChain, q: ArrayLike) -> tuple[Array, Array]:
-    """Drift ``f(q)`` ``(..., N+2)`` and input matrix ``G(q)`` ``(..., N+2, 2)`` (Eq. 4.3)."""
-    q, th = _theta(nd, q)
+def angle_affine(nd: NondimChain, theta: ArrayLike) -> tuple[Array, Array]:
+    """Drift ``f`` ``(..., N+2)`` and input matrix ``G`` ``(..., N+2, 2)`` (Eq. 4.3) as
+    functions of the link angles ``theta (..., N)`` alone (the field is uniform)."""
+    th = _arr(theta)
     A = resistance_matrix(nd, th)
     rhs = np.concatenate([spring_force(nd, th)[..., None], input_matrix(nd, th)], axis=-1)
     sol = np.linalg.solve(A, rhs)
     return sol[..., 0], sol[..., 1:]
 
 
+def angle_rates(nd: NondimChain, theta: ArrayLike, u: ArrayLike) -> Array:
+    """``q' = f(theta) + G(theta) u`` ``(..., N+2)`` for a uniform field ``u = (Bx, By)``."""
+    f, G = angle_affine(nd, theta)
+    return f + np.einsum("...ab,...b->...a", G, _arr(u))
+
+
+def control_affine(nd: NondimChain, q: ArrayLike) -> tuple[Array, Array]:
+    """Drift ``f(q)`` ``(..., N+2)`` and input matrix ``G(q)`` ``(..., N+2, 2)`` (Eq. 4.3)."""
+    return angle_affine(nd, _theta(nd, q)[1])
+
+
 def rates(nd: NondimChain, q: ArrayLike, u: ArrayLike) -> Array:
     """``q' = f(q) + G(q) u`` for a uniform field ``u = (Bx, By)``."""
-    f, G = control_affine(nd, q)
-    return f + np.einsum("...ab,...b->...a", G, np.asarray(u, dtype=float))
+    return angle_rates(nd, _theta(nd, q)[1], u)
+
+
+def complex_step_jacobian(fun, theta: ArrayLike) -> NDArray:
+    """Exact ``d fun / d theta`` by complex step, shape ``fun(theta).shape + (N,)``.
+
+    ``fun`` must be complex-safe and batched over leading axes of ``theta``: the ``N`` steps
+    ``theta + i STEP e_k`` go in one call.
+    """
+    th = np.asarray(theta, dtype=float)
+    out = np.imag(fun(th + 1j * STEP * np.eye(th.shape[-1]))) / STEP  # (N, ...)
+    return np.moveaxis(out, 0, -1)
 
 
 def nonuniform_rates(nd: NondimChain, q: ArrayLike, t: float, field: NonUniformField) -> Array:
@@ -222,5 +262,5 @@ def nonuniform_rates(nd: NondimChain, q: ArrayLike, t: float, field: NonUniformF
 def dissipation(nd: NondimChain, q: ArrayLike, qdot: ArrayLike) -> Array:
     """Viscous dissipation ``q'^T A q'`` (the power the fluid absorbs)."""
     q, th = _theta(nd, q)
-    qd = np.asarray(qdot, dtype=float)
+    qd = _arr(qdot)
     return np.einsum("...a,...ab,...b->...", qd, resistance_matrix(nd, th), qd)

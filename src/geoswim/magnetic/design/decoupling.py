@@ -36,8 +36,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from ...errors import GeoswimError
 from ...gaits import FourierGait
+from .. import dynamics as dyn
 from ..model import MagneticChain, NondimChain
-from . import _dyn
 
 __all__ = [
     "area_integral",
@@ -68,7 +68,7 @@ def _check_two_link(nd: NondimChain) -> None:
 def split(nd: NondimChain, theta: ArrayLike) -> tuple[NDArray, NDArray]:
     """``P(theta)`` and ``H(theta)`` (each ``(..., 2, 2)``, Eq. 4.19-4.20), complex-safe."""
     _check_two_link(nd)
-    G = _dyn.affine(nd, np.asarray(theta))[1]
+    G = dyn.angle_affine(nd, np.asarray(theta))[1]
     return G[..., :2, :], G[..., 2:, :]
 
 
@@ -90,8 +90,8 @@ def curl_J(nd: NondimChain, theta: ArrayLike) -> Array:
     dJ = []
     for k in range(2):
         e = np.zeros(2)
-        e[k] = _dyn.STEP
-        dJ.append(np.imag(J_matrix(nd, th + 1j * e)) / _dyn.STEP)
+        e[k] = dyn.STEP
+        dJ.append(np.imag(J_matrix(nd, th + 1j * e)) / dyn.STEP)
     return dJ[0][..., :, 1] - dJ[1][..., :, 0]
 
 

@@ -31,8 +31,9 @@ a half-period shift.)  For the mirror-symmetric chain (``m_n = 0``, no rest angl
 ``u0 = (1, 0)``) ``P_theta`` and ``H_theta`` vanish in the x-row resp. identically, and
 ``Delta y = 0``.
 
-Derivatives are exact: first derivatives by complex step of :mod:`._dyn`, the Hessian from
-``A F = Q`` differentiated twice at an equilibrium (``F = 0``)::
+Derivatives are exact: first derivatives by complex step of
+:mod:`geoswim.magnetic.dynamics`, the Hessian from ``A F = Q``
+differentiated twice at an equilibrium (``F = 0``)::
 
     F_jk = A^-1 (Q_jk - A_j F_k - A_k F_j),
 
@@ -49,10 +50,10 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ...errors import GeoswimError
+from .. import dynamics as dyn
 from ..fields import Harmonic
 from ..integrate import integrate_batch
 from ..model import MagneticChain, NondimChain
-from . import _dyn
 
 __all__ = [
     "Expansion",
@@ -78,10 +79,10 @@ def equilibrium(nd: NondimChain, u0: ArrayLike = (1.0, 0.0), theta0: ArrayLike |
     th = (np.full(nd.n_links, math.atan2(u0[1], u0[0])) if theta0 is None
           else np.array(theta0, dtype=float))
     for _ in range(max_iter):
-        F = _dyn.state_rates(nd, th, u0)[2:].real
+        F = dyn.angle_rates(nd, th, u0)[2:].real
         if np.max(np.abs(F)) < tol:
             return th
-        Jf = _dyn.jacobian(lambda t: _dyn.state_rates(nd, t, u0)[..., 2:], th)
+        Jf = dyn.complex_step_jacobian(lambda t: dyn.angle_rates(nd, t, u0)[..., 2:], th)
         step = np.linalg.lstsq(Jf, -F, rcond=None)[0]
         th = th + step
     raise GeoswimError("no equilibrium of the constant field found near the start; give "
@@ -156,22 +157,22 @@ def expand(nd: NondimChain, u0: ArrayLike = (1.0, 0.0), direction: ArrayLike = (
     N = nd.n_links
 
     def rates(t):
-        return _dyn.state_rates(nd, t, u0)
+        return dyn.angle_rates(nd, t, u0)
 
     def gdir(t):
-        return _dyn.affine(nd, t)[1] @ e
+        return dyn.angle_affine(nd, t)[1] @ e
 
-    Fk = _dyn.jacobian(rates, th0)  # (N+2, N)
-    Ak = _dyn.jacobian(lambda t: _dyn.resistance(nd, t), th0)  # (N+2, N+2, N)
-    A = _dyn.resistance(nd, th0).real
+    Fk = dyn.complex_step_jacobian(rates, th0)  # (N+2, N)
+    Ak = dyn.complex_step_jacobian(lambda t: dyn.resistance_matrix(nd, t), th0)  # (N+2, N+2, N)
+    A = dyn.resistance_matrix(nd, th0).real
     Q = np.zeros((N + 2, N, N))
-    qmag = _dyn._forces(nd, th0)[:, 1:].real @ u0
+    qmag = dyn.input_matrix(nd, th0) @ u0
     for i in range(N):
         Q[2 + i, i, i] = -qmag[2 + i]
     AF = np.einsum("abj,bk->ajk", Ak, Fk)
     hess = np.linalg.solve(A, (Q - AF - np.swapaxes(AF, 1, 2)).reshape(N + 2, -1))
     return Expansion(theta0=th0, u0=u0, direction=e, jac=Fk, b=gdir(th0).real,
-                     hess=hess.reshape(N + 2, N, N), mixed=_dyn.jacobian(gdir, th0))
+                     hess=hess.reshape(N + 2, N, N), mixed=dyn.complex_step_jacobian(gdir, th0))
 
 
 def simulate_cycles(chains: NondimChain | list[NondimChain], omega: float | ArrayLike,
