@@ -100,3 +100,74 @@ def test_cli_json(tmp_path, capsys):
     assert e.value.code == 0
     out = json.loads(capsys.readouterr().out)
     assert set(out) == {"gamma", "beta", "displacement_per_cycle", "method"}
+
+
+def _write_loop(path, gait):
+    c, s = gait.cos[:, 0], gait.sin[:, 0]
+    path.write_text(f"period = {float(gait.period)!r}\n" + "".join(
+        f"[[alpha]]\noffset = {float(gait.offset[i])!r}\n"
+        f"cos = [{float(c[i])!r}]\nsin = [{float(s[i])!r}]\n" for i in range(2)))
+    return path
+
+
+def test_det_H_factorises_and_vanishes_where_the_moments_are_parallel():
+    """det H = det (A^-1)_{theta theta} |m1| |m2| sin(phi2 - phi1), phi_i = theta_i + delta_i
+    (A from dynamics.resistance_matrix); with m_n = (0.5, 0) it vanishes at
+    theta1 - theta2 = -pi/4, not at theta1 = theta2."""
+    from geoswim.magnetic.dynamics import resistance_matrix
+
+    nd = MagneticChain(m_t=(0.5, 1.0), m_n=(0.5, 0.0)).nondim()
+    delta = np.arctan2(nd.mn, nd.mt)
+    np.testing.assert_allclose(dc.moment_phases(nd), [math.pi / 4, 0.0])
+    rng = np.random.default_rng(5)
+    th = rng.uniform(-math.pi, math.pi, (6, 2))
+    Ainv = np.linalg.inv(resistance_matrix(nd, th))[:, 2:, 2:]
+    phi = th + delta
+    expect = np.linalg.det(Ainv) * np.hypot(nd.mt, nd.mn).prod() * np.sin(phi[:, 1] - phi[:, 0])
+    np.testing.assert_allclose(dc.det_H(nd, th), expect, rtol=1e-10)
+    for t2 in (-1.0, 0.4, 2.5):
+        for k in (0, 1):
+            sing = np.array([t2 - math.pi / 4 + k * math.pi, t2])
+            assert abs(dc.det_H(nd, sing)) < 1e-12
+            assert dc.singular_distance(nd, sing) < 1e-12
+        assert abs(dc.det_H(nd, np.array([t2, t2]))) > 1e-2
+
+
+def test_inverse_refuses_loops_through_the_true_singular_set_with_m_n():
+    ch = MagneticChain(m_t=(0.5, 1.0), m_n=(0.5, 0.0))
+    loop = ellipse((-math.pi / 8, math.pi / 8), (0.3, 0.2), period=1.0)  # crosses -pi/4
+    with pytest.raises(GeoswimError, match="singular set"):
+        iv.design_field(ch, loop)
+    # a loop away from it is accepted and its field is moderate and reproduces the loop
+    ok = ellipse((math.pi / 8 + 0.8, -math.pi / 8 + 0.8), (0.3, 0.2), period=1.0)
+    des = iv.design_field(ch, ok)
+    assert des.min_distance > 1.0
+    assert des.max_field < 10
+    _, Y = iv.simulate_design(des, cycles=1)
+    np.testing.assert_allclose(Y[-1, 2:], ok.alpha(1.0), atol=1e-8)
+
+
+@pytest.mark.parametrize("m", [("0", "1"), ("0", "0")])
+def test_inverse_refuses_zero_moments(tmp_path, capsys, m):
+    with pytest.raises(GeoswimError, match="nonzero magnetic moment"):
+        iv.design_field(MagneticChain(m_t=tuple(float(v) for v in m)), EQ423)
+    f = _write_loop(tmp_path / "loop.toml", EQ423)
+    with pytest.raises(SystemExit) as e:
+        main(["magnetic", "inverse", "--m", *m, "--loop-file", str(f), "--cycles", "1"])
+    assert e.value.code == 2
+    assert "nonzero magnetic moment" in capsys.readouterr().err
+
+
+def test_line_integral_of_a_loop_crossing_pi_wrapped_or_not_equals_the_area_integral():
+    """A loop around theta1 = pi sampled with angles wrapped to [-pi, pi) has chords that
+    jump by 2 pi; wrapping each chord before taking its midpoint gives the unwrapped result,
+    and both equal Green's area integral."""
+    nd = dc.two_link()
+    loop = ellipse((math.pi, 0.4), (0.35, 0.2), angle=0.3, period=1.0)
+    th = loop.alpha(np.arange(2000) / 2000)
+    wrapped = np.angle(np.exp(1j * th))
+    assert np.ptp(wrapped[:, 0]) > math.pi  # the samples do jump across +-pi
+    line = dc.line_integral(nd, th)
+    np.testing.assert_allclose(dc.line_integral(nd, wrapped), line, atol=1e-12)
+    np.testing.assert_allclose(line, dc.area_integral(nd, loop), atol=1e-7)
+    assert np.max(np.abs(line)) > 1e-3

@@ -15,8 +15,19 @@ belongs only to clockwise loops.  Since ``p`` is a world-frame position (the gro
 abelian), the formula is exact, not a small-loop approximation, as long as ``S`` avoids the
 singular set.
 
-``H`` is singular where the links are parallel (``theta1 - theta2 = k pi``) for tangential
-magnetisations: both magnetic torques are then the same function of one field component.
+Singular set.  ``H`` is the angle block of ``A^-1 Q_mag``; ``Q_mag`` has zero ``x, y`` rows,
+so ``H = (A^-1)_{theta theta} Q_theta`` with ``Q_theta`` the rows ``(-M_iy, M_ix)`` of the
+torques ``M_i x u``.  ``(A^-1)_{theta theta}`` is a principal block of a positive definite
+matrix, hence invertible, and with ``M_i = |m_i| (cos phi_i, sin phi_i)``,
+``phi_i = theta_i + delta_i``, ``delta_i = atan2(m_n_i, m_t_i)``::
+
+    det H = det (A^-1)_{theta theta} * |m_1| |m_2| sin(phi_2 - phi_1),
+
+so ``H`` is singular exactly where the *moments* are parallel,
+``(theta1 + delta1) - (theta2 + delta2) = k pi`` (:func:`singular_distance`), and everywhere
+if a moment is zero.  For tangential magnetisations (``delta = 0``) that is
+``theta1 - theta2 = k pi``: the links are parallel and both torques are the same function of
+one field component.
 On ``theta1 = theta2`` ``J`` itself stays bounded (``P`` loses rank with ``H``; checked
 numerically), so ``curl J`` is integrable across it and loops such as the ``u_trans`` limit
 cycle, which crosses it, still obey Green's theorem.
@@ -46,6 +57,8 @@ __all__ = [
     "det_H",
     "fourier_loop",
     "line_integral",
+    "moment_phases",
+    "singular_distance",
     "split",
     "two_link",
 ]
@@ -63,6 +76,26 @@ def _check_two_link(nd: NondimChain) -> None:
     if nd.n_links != 2 or np.any(nd.alpha != 0):
         raise GeoswimError("the decoupling J = P H^-1 is for the spring-free two-link "
                            "swimmer (two links, kappa = 0)")
+
+
+def moment_phases(nd: NondimChain) -> Array:
+    """``delta_i = atan2(m_n_i, m_t_i)``: link ``i``'s moment points along
+    ``theta_i + delta_i``.  Refuses a zero moment (``H`` is then singular everywhere)."""
+    _check_two_link(nd)
+    if np.any(np.hypot(nd.mt, nd.mn) == 0):
+        raise GeoswimError(f"every link needs a nonzero magnetic moment for the decoupling "
+                           f"J = P H^-1 (H is singular everywhere otherwise), got m_t = "
+                           f"{nd.mt.tolist()}, m_n = {nd.mn.tolist()}")
+    return np.arctan2(nd.mn, nd.mt)
+
+
+def singular_distance(nd: NondimChain, theta: ArrayLike) -> Array:
+    """Distance (rad) of ``(theta1 + delta1) - (theta2 + delta2)`` from the nearest multiple
+    of ``pi``: the distance to the singular set of ``H``."""
+    th = np.asarray(theta, dtype=float)
+    dl = moment_phases(nd)
+    d = np.mod(th[..., 0] + dl[0] - th[..., 1] - dl[1], math.pi)
+    return np.minimum(d, math.pi - d)
 
 
 def split(nd: NondimChain, theta: ArrayLike) -> tuple[NDArray, NDArray]:
@@ -103,7 +136,7 @@ def curl_map(nd: NondimChain, n: int = 181, lim: float = math.pi) -> xr.Dataset:
     g = np.linspace(-lim, lim, n)
     T1, T2 = np.meshgrid(g, g, indexing="ij")
     th = np.stack([T1, T2], axis=-1)
-    sing = np.abs(np.sin(T1 - T2)) < 1e-9
+    sing = singular_distance(nd, th) < 1e-9
     th_safe = np.where(sing[..., None], th + 1e-3, th)
     c = curl_J(nd, th_safe)
     c[sing] = np.nan
@@ -118,11 +151,12 @@ def curl_map(nd: NondimChain, n: int = 181, lim: float = math.pi) -> xr.Dataset:
 
 def line_integral(nd: NondimChain, theta: ArrayLike) -> Array:
     """``oint J dtheta`` along a closed sampled loop ``theta (M, 2)`` (endpoint not repeated;
-    periodic trapezoid on the chords' midpoints)."""
+    periodic trapezoid on the chords' midpoints).  Each chord is wrapped to ``[-pi, pi)``
+    before its midpoint is taken, so a loop sampled with angles wrapped to one period (it
+    crosses ``+-pi``) gives the same integral as the unwrapped loop."""
     th = np.asarray(theta, dtype=float)
-    d = np.roll(th, -1, axis=0) - th
+    d = (np.roll(th, -1, axis=0) - th + np.pi) % (2 * np.pi) - np.pi  # shortest chord
     mid = th + 0.5 * d
-    d = (d + np.pi) % (2 * np.pi) - np.pi  # a loop may wrap around the torus
     return np.einsum("mrk,mk->r", J_matrix(nd, mid).real, d)
 
 
@@ -150,7 +184,7 @@ def area_integral(nd: NondimChain, loop: FourierGait, n_s: int = 24, n_t: int = 
     s, ws = np.polynomial.legendre.leggauss(n_s)
     s, ws = 0.5 * (s + 1), 0.5 * ws
     pts = c0 + s[:, None, None] * (C - c0)[None]
-    pts = np.where(np.abs(np.sin(pts[..., :1] - pts[..., 1:])) < 1e-9, pts + 1e-7, pts)
+    pts = np.where(singular_distance(nd, pts)[..., None] < 1e-9, pts + 1e-7, pts)
     cross = (C - c0)[:, 0] * Cd[:, 1] - (C - c0)[:, 1] * Cd[:, 0]
     cj = curl_J(nd, pts)  # (n_s, n_t, 2)
     return np.einsum("s,t,str->r", ws * s, cross, cj) * period / n_t

@@ -2,10 +2,13 @@
 
 For a desired loop ``theta_d(t)`` of the spring-free two-link swimmer, Eq. 4.24 gives the
 field pointwise in time, ``u(t) = H^-1(theta_d) theta_d'`` (dimensionless: ``theta'`` per
-``T_m``, ``u`` in units of the field scale ``B``).  ``H`` is singular where the links are
-parallel, ``theta1 - theta2 = k pi``; near it ``u`` blows up, so loops that come within
-``margin`` of it are refused.  The field scales as ``1 / period``: a field bound ``B_max``
-is met by traversing the loop no faster than ``period * max|u| / B_max``.
+``T_m``, ``u`` in units of the field scale ``B``).  ``H`` is singular where the magnetic
+moments are parallel, ``(theta1 + delta1) - (theta2 + delta2) = k pi`` with
+``delta_i = atan2(m_n_i, m_t_i)`` (derived in :mod:`.decoupling`; for tangential
+magnetisations the links are parallel); near it ``u`` blows up, so loops that come within
+``margin`` of it are refused, and chains with a zero moment are refused outright.
+The field scales as ``1 / period``: a field bound ``B_max`` is met by
+traversing the loop no faster than ``period * max|u| / B_max``.
 
 Beyond the thesis, :func:`optimise_loop` searches Fourier loops for the largest displacement
 per cycle, ``|oint J dtheta|`` (exact, :mod:`.decoupling`), under ``max |u| <= B_max`` at a
@@ -26,7 +29,7 @@ from ...gaits import FourierGait
 from ..fields import FunctionField
 from ..integrate import solve_ivp_reference
 from ..model import MagneticChain
-from .decoupling import J_matrix, split
+from .decoupling import J_matrix, moment_phases, singular_distance, split
 
 __all__ = ["InverseDesign", "design_field", "optimise_loop", "simulate_design"]
 
@@ -36,7 +39,8 @@ Array = NDArray[np.float64]
 @dataclass(frozen=True)
 class InverseDesign:
     """Field ``u(t)`` [T] on the sample times ``t`` [s] for ``gait``; ``min_det_H`` and
-    ``min_distance`` (rad, to the singular set ``theta1 - theta2 = k pi``) along the loop."""
+    ``min_distance`` (rad, to the singular set
+    ``(theta1 + delta1) - (theta2 + delta2) = k pi``) along the loop."""
 
     chain: MagneticChain
     gait: FourierGait
@@ -62,12 +66,6 @@ def _field(chain: MagneticChain, gait: FourierGait, t: Array) -> Array:
     return chain.field_scale * np.linalg.solve(H.real, rhs)[..., 0]
 
 
-def _distance(theta: Array) -> Array:
-    """Distance (rad) of ``theta1 - theta2`` from the nearest multiple of ``pi``."""
-    d = np.mod(theta[..., 0] - theta[..., 1], math.pi)
-    return np.minimum(d, math.pi - d)
-
-
 def design_field(chain: MagneticChain, gait: FourierGait, *, margin: float = 0.1,
                  max_field: float | None = None, samples: int = 2048) -> InverseDesign:
     """Eq. 4.24 for ``gait`` (period in seconds); refuses loops within ``margin`` rad of the
@@ -76,16 +74,18 @@ def design_field(chain: MagneticChain, gait: FourierGait, *, margin: float = 0.1
         raise GeoswimError("inverse design (Eq. 4.24) is for the spring-free two-link swimmer")
     if gait.n != 2:
         raise GeoswimError(f"the loop needs one [[alpha]] table per link angle (2), got {gait.n}")
+    nd = chain.nondim()
+    dl = moment_phases(nd)
     t = np.arange(samples) / samples * gait.period
     th = gait.alpha(t)
-    dist = _distance(th)
+    dist = singular_distance(nd, th)
     k = int(np.argmin(dist))
     if dist[k] < margin:
         raise GeoswimError(
-            f"the loop comes within {dist[k]:.3g} rad of the singular set theta1 - theta2 = "
-            f"k pi (links parallel, H not invertible) at t = {t[k]:.4g} s, theta = "
-            f"({th[k, 0]:.4g}, {th[k, 1]:.4g}); keep it at least {margin} rad away")
-    nd = chain.nondim()
+            f"the loop comes within {dist[k]:.3g} rad of the singular set (theta1 + "
+            f"{dl[0]:.4g}) - (theta2 + {dl[1]:.4g}) = k pi (moments parallel, H not "
+            f"invertible) at t = {t[k]:.4g} s, theta = ({th[k, 0]:.4g}, {th[k, 1]:.4g}); "
+            f"keep it at least {margin} rad away")
     detH = np.linalg.det(split(nd, th)[1].real)
     u = _field(chain, gait, t)
     des = InverseDesign(chain, gait, t, u, float(np.min(np.abs(detH))), float(dist[k]))
@@ -119,6 +119,7 @@ def optimise_loop(chain: MagneticChain, *, period: float = 1.0, max_field: float
     ``|oint J dtheta|`` [L] with ``max|u| <= max_field`` [T] at ``period`` [s] and
     ``min distance to the singular set >= margin`` (SLSQP, seeded multi-start)."""
     nd = chain.nondim()
+    moment_phases(nd)  # refuses a zero moment
     t = np.arange(samples) / samples * period
     n = 2 + 4 * order
 
@@ -140,7 +141,7 @@ def optimise_loop(chain: MagneticChain, *, period: float = 1.0, max_field: float
             u = chain.field_scale * np.linalg.solve(H.real, rhs)[..., 0]
         umax = np.max(np.hypot(u[:, 0], u[:, 1]))
         return np.array([max_field - umax if np.isfinite(umax) else -1e3,
-                         np.min(_distance(th)) - margin])
+                         np.min(singular_distance(nd, th)) - margin])
 
     rng = np.random.default_rng(seed)
     best = None
