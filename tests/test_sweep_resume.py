@@ -72,10 +72,16 @@ def test_sigkill_then_resume(tmp_path):
     assert summary["chunks"] == n_chunks
     assert summary["skipped"] == len(finished)
     assert summary["computed"] == n_chunks - len(finished)
-    # finished blocks were not rewritten
+    # finished blocks were not rewritten: the chunk file x/c/i/j belongs to block
+    # ravel((i, j)) on the (4, 1) block grid; chunk_done/c/k marks block k
+    done_blocks = {int(k) for k in finished}
+    checked = 0
     for p, mtime in data_files.items():
-        if p.parent.name in {f"{int(k)}" for k in finished} or p.name in finished:
+        ij = tuple(int(part) for part in p.relative_to(out / "x" / "c").parts)
+        if int(np.ravel_multi_index(ij, (n_chunks, 1))) in done_blocks:
             assert p.stat().st_mtime_ns == mtime
+            checked += 1
+    assert checked == len(done_blocks)  # one chunk file per finished block, each unchanged
 
     ds = open_sweep(out).load()
     assert ds.attrs["complete"]

@@ -23,9 +23,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
-from numpy.typing import NDArray
-
-from ..errors import GeoswimError
+from numpy.typing import ArrayLike, NDArray
 
 __all__ = ["MODELS", "Model", "Param"]
 
@@ -35,7 +33,8 @@ Array = NDArray[np.float64]
 @dataclass(frozen=True)
 class Param:
     """A model parameter: units, default, ``kind`` (``float``, ``int``, ``str``), allowed
-    ``choices`` for strings, and whether it may be a grid axis."""
+    ``choices`` for strings, whether it may be a grid axis, and the admissible range of a
+    number: ``> gt``, ``>= ge``, ``< lt`` (``None``: no bound)."""
 
     units: str
     default: float | int | str
@@ -43,6 +42,31 @@ class Param:
     choices: tuple[str, ...] = ()
     sweepable: bool = True
     doc: str = ""
+    gt: float | None = None
+    ge: float | None = None
+    lt: float | None = None
+
+    def requirement(self) -> str:
+        """The admissible range in words, e.g. ``"> 0"`` or ``">= 1 and a whole number"``."""
+        parts = [f"{op} {b}" for op, b in ((">", self.gt), (">=", self.ge), ("<", self.lt))
+                 if b is not None]
+        if self.kind == "int":
+            parts.append("a whole number")
+        return " and ".join(parts) or "finite"
+
+    def outside(self, values: ArrayLike) -> Array:
+        """Mask of the (finite) ``values`` outside the admissible range."""
+        v = np.asarray(values, dtype=float)
+        bad = np.zeros(v.shape, dtype=bool)
+        if self.gt is not None:
+            bad |= v <= self.gt
+        if self.ge is not None:
+            bad |= v < self.ge
+        if self.lt is not None:
+            bad |= v >= self.lt
+        if self.kind == "int":
+            bad |= v != np.round(v)
+        return bad
 
 
 @dataclass(frozen=True)
@@ -64,8 +88,17 @@ class Model:
                     raise ValueError(f"{name} must be one of {list(p.choices)}, got {v!r}")
             elif isinstance(v, str) or not math.isfinite(float(v)):
                 raise ValueError(f"{name} must be a finite number, got {v!r}")
-            elif p.kind == "int" and float(v) != int(v):
-                raise ValueError(f"{name} must be an integer, got {v!r}")
+            else:
+                self.check_values(name, np.array([float(v)]), "fixed")
+
+    def check_values(self, name: str, values: ArrayLike, where: str) -> None:
+        """Refuse numbers outside the parameter's range (ValueError naming ``where``)."""
+        p = self.params[name]
+        v = np.asarray(values, dtype=float).reshape(-1)
+        wrong = v[p.outside(v)]
+        if wrong.size:
+            raise ValueError(f"{name} ({where}) must be {p.requirement()}, got "
+                             f"{wrong[:5].tolist()}{' ...' if wrong.size > 5 else ''}")
 
     def check_axes(self, names: list[str]) -> None:
         for n in names:
@@ -106,12 +139,8 @@ def _magnetic(v: dict) -> dict[str, Array]:
         fld = make_input(v["input"], float(num["amplitude"][i]), float(num["frequency"][i]))
         segs.append(fld.segments(Tm[i], float(num["amplitude"][i])))
     f = num["frequency"]
-    C = num["cycles"]
-    if np.any(C < 1) or np.any(np.round(C) != C):
-        raise GeoswimError("cycles must be a whole number >= 1")
+    C = num["cycles"]  # ranges were checked with the spec (Param bounds)
     tr = num["transient"]
-    if np.any((tr < 0) | (tr >= 1)):
-        raise GeoswimError("transient must lie in [0, 1)")
     c0 = np.minimum(np.floor(tr * C), C - 1)
     period = 1.0 / (f * Tm)  # dimensionless field period
     kw = {"method": v["method"], "rtol": float(v["rtol"]), "atol": float(v["atol"]),
@@ -137,17 +166,18 @@ def _magnetic_model() -> Model:
     return Model(
         name="magnetic",
         params={
-            "frequency": Param("Hz", 8.0, doc="field frequency f"),
-            "amplitude": Param("T", 1.0, doc="field amplitude B0 (also the field scale)"),
+            "frequency": Param("Hz", 8.0, doc="field frequency f", gt=0),
+            "amplitude": Param("T", 1.0, doc="field amplitude B0 (also the field scale)",
+                               gt=0),
             "m_t1": Param("1", 1.0, doc="tangential magnetisation of link 1"),
             "ratio": Param("1", 2.0, doc="magnetisation ratio m_t2 / m_t1"),
-            "kappa": Param("N m", 0.01, doc="joint spring stiffness"),
-            "c_t": Param("N s m^-2", 0.1, doc="tangential RFT drag per length"),
-            "length": Param("m", 1.0, doc="link length"),
-            "cycles": Param("1", 20, kind="int", doc="field periods simulated"),
-            "transient": Param("1", 0.5, doc="fraction of cycles discarded"),
-            "rtol": Param("1", 1e-6, sweepable=False),
-            "atol": Param("1", 1e-8, sweepable=False),
+            "kappa": Param("N m", 0.01, doc="joint spring stiffness", ge=0),
+            "c_t": Param("N s m^-2", 0.1, doc="tangential RFT drag per length", gt=0),
+            "length": Param("m", 1.0, doc="link length", gt=0),
+            "cycles": Param("1", 20, kind="int", doc="field periods simulated", ge=1),
+            "transient": Param("1", 0.5, doc="fraction of cycles discarded", ge=0, lt=1),
+            "rtol": Param("1", 1e-6, sweepable=False, gt=0),
+            "atol": Param("1", 1e-8, sweepable=False, gt=0),
             "input": Param("", "trans", kind="str", choices=INPUTS, sweepable=False),
             "method": Param("", "DP8", kind="str", choices=("DP5", "DP8"), sweepable=False),
         },
@@ -219,17 +249,17 @@ def _gait_model() -> Model:
             "gait": Param("", "translation", kind="str",
                           choices=(*NAMED_GAITS, "ellipse"), sweepable=False),
             "drag": Param("", "rft", kind="str", choices=("rft", "thesis"), sweepable=False),
-            "link_length": Param("m", 1.0),
-            "drag_ratio": Param("1", 2.0, doc="c_n / c_t"),
-            "period": Param("s", 1.0),
+            "link_length": Param("m", 1.0, gt=0),
+            "drag_ratio": Param("1", 2.0, doc="c_n / c_t", gt=0),
+            "period": Param("s", 1.0, gt=0),
             "scale": Param("1", 1.0, doc="amplitude factor of a named gait"),
             "center_1": Param("rad", 0.0, doc="ellipse centre, alpha_1"),
             "center_2": Param("rad", 0.0, doc="ellipse centre, alpha_2"),
             "radius_1": Param("rad", 0.5),
             "radius_2": Param("rad", 0.5),
             "angle": Param("rad", 0.0, doc="ellipse orientation"),
-            "cycles": Param("1", 1.0, sweepable=False),
-            "steps_per_cycle": Param("1", 100, kind="int", sweepable=False),
+            "cycles": Param("1", 1.0, sweepable=False, gt=0),
+            "steps_per_cycle": Param("1", 100, kind="int", sweepable=False, ge=4),
         },
         outputs={
             "x": ("body lengths", "final position, x"),

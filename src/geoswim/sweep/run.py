@@ -4,6 +4,10 @@ Layout.  The grid (the product of the spec's axes) is cut into hyper-rectangular
 most ``chunk_size`` points that coincide with the Zarr chunks of every output variable.  The
 store holds the outputs (named dims = the axes, coordinates with units), the spec's canonical
 JSON and fingerprint in its attributes, and ``chunk_done`` (one int8 per block, Zarr chunk 1).
+Points of unfinished blocks read ``NaN`` in float outputs and :data:`NOT_COMPUTED` (``-1``)
+in integer ones (``status``: 0 ok, 1 too many steps, 2 step underflow, -1 not computed);
+that is the stores' fill value, so it costs no writes.  Block ``k``'s slices are computed
+from ``k`` (:func:`block_slices`), so the driver and each worker do O(1) work per block.
 
 Protocol.  Workers only compute; the driver process is the only writer.  For each finished
 block it writes the outputs' chunk files, then sets ``chunk_done[k] = 1``; Zarr's local store
@@ -11,7 +15,8 @@ writes every file to a temporary name and renames it, so each chunk file is eith
 new, never torn.  A run killed at any moment (SIGKILL included) therefore leaves every block
 either marked done with all its data on disk, or unmarked (recomputed and rewritten by the
 next run): rerunning the same command resumes without recomputing finished blocks and without
-losing or duplicating points.  A store whose fingerprint differs from the spec is refused.
+losing or duplicating points.  A store whose fingerprint differs from the spec is refused,
+unless no block of it ever finished (it holds no results): then it is replaced.
 
 Memory.  At most ``2 x workers`` blocks are in flight; a block holds only scalar outputs, so a
 sweep's memory does not grow with its size.
@@ -21,7 +26,9 @@ from __future__ import annotations
 
 import itertools
 import json
+import math
 import os
+import shutil
 import sys
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass
@@ -35,32 +42,29 @@ from tqdm import tqdm
 
 from ..errors import GeoswimError
 from .models import MODELS
-from .spec import SweepSpec, spec_from_mapping
+from .spec import SweepSpec, block_shape, spec_from_mapping
 
-__all__ = ["SweepResult", "block_shape", "blocks", "compute_block", "open_sweep", "run_sweep"]
+__all__ = ["NOT_COMPUTED", "SweepResult", "block_shape", "block_slices", "compute_block",
+           "n_blocks", "open_sweep", "run_sweep"]
 
 _SPEC_ATTR = "geoswim_sweep_spec"
 _HASH_ATTR = "geoswim_sweep_fingerprint"
+#: Value of integer outputs (``status``) at points whose block has not finished.
+NOT_COMPUTED = -1
 
 
-def block_shape(shape: tuple[int, ...], chunk_size: int) -> tuple[int, ...]:
-    """Largest C-ordered block with at most ``chunk_size`` points: trailing dims whole first."""
-    out = [1] * len(shape)
-    room = chunk_size
-    for i in range(len(shape) - 1, -1, -1):
-        out[i] = max(1, min(shape[i], room))
-        room = max(1, room // out[i])
-        if out[i] < shape[i]:
-            break
-    return tuple(out)
+def n_blocks(shape: tuple[int, ...], bshape: tuple[int, ...]) -> int:
+    """Number of blocks ``prod ceil(shape / bshape)``."""
+    return math.prod(-(-n // b) for n, b in zip(shape, bshape, strict=True))
 
 
-def blocks(shape: tuple[int, ...], bshape: tuple[int, ...]) -> list[tuple[slice, ...]]:
-    """The blocks of the grid in C order, as tuples of slices."""
-    ranges = [range(0, n, b) for n, b in zip(shape, bshape, strict=True)]
-    return [tuple(slice(s, min(s + b, n)) for s, b, n in zip(starts, bshape, shape,
-                                                                  strict=True))
-            for starts in itertools.product(*ranges)]
+def block_slices(shape: tuple[int, ...], bshape: tuple[int, ...], k: int) -> tuple[slice, ...]:
+    """Block ``k`` (C order over the block grid) as a tuple of slices, computed directly
+    (``np.unravel_index`` on the block grid), never by listing the blocks."""
+    grid = tuple(-(-n // b) for n, b in zip(shape, bshape, strict=True))
+    idx = np.unravel_index(k, grid)
+    return tuple(slice(int(i) * b, min((int(i) + 1) * b, n))
+                 for i, b, n in zip(idx, bshape, shape, strict=True))
 
 
 def compute_block(spec_json: str, k: int) -> tuple[int, dict[str, np.ndarray]]:
@@ -68,7 +72,7 @@ def compute_block(spec_json: str, k: int) -> tuple[int, dict[str, np.ndarray]]:
     point)."""
     spec = spec_from_mapping(json.loads(spec_json))
     model = MODELS[spec.model]
-    sl = blocks(spec.shape, block_shape(spec.shape, spec.chunk_size))[k]
+    sl = block_slices(spec.shape, block_shape(spec.shape, spec.chunk_size), k)
     grids = [a.grid()[s] for a, s in zip(spec.axes.values(), sl, strict=True)]
     mesh = np.meshgrid(*grids, indexing="ij")
     bshape = mesh[0].shape
@@ -100,11 +104,14 @@ def _create_store(spec: SweepSpec, out: Path, bshape: tuple[int, ...], n_blocks:
     dims = tuple(spec.axes)
     coords = {name: (name, ax.grid(), {"units": model.params[name].units})
               for name, ax in spec.axes.items()}
-    data = {}
+    data, encoding = {}, {}
     for name, (units, long_name) in model.outputs.items():
-        integer = name in model.int_outputs
-        arr = (da.zeros(spec.shape, chunks=bshape, dtype="int8") if integer
-               else da.full(spec.shape, np.nan, chunks=bshape))
+        if name in model.int_outputs:  # -1 = not computed (the store's fill value)
+            arr = da.full(spec.shape, NOT_COMPUTED, chunks=bshape, dtype="int8")
+            encoding[name] = {"fill_value": NOT_COMPUTED}
+            long_name = f"{long_name}; {NOT_COMPUTED} not computed"
+        else:  # NaN = not computed
+            arr = da.full(spec.shape, np.nan, chunks=bshape)
         data[name] = (dims, arr, {"units": units, "long_name": long_name})
     data["chunk_done"] = (("chunk",), da.zeros(n_blocks, chunks=1, dtype="int8"),
                           {"long_name": "1 where the block's results are complete"})
@@ -114,7 +121,20 @@ def _create_store(spec: SweepSpec, out: Path, bshape: tuple[int, ...], n_blocks:
              "model": spec.model, "fixed_parameters": json.dumps(fixed, sort_keys=True),
              "block_shape": list(bshape)}
     xr.Dataset(data, coords=coords, attrs=attrs).to_zarr(out, mode="w-", compute=False,
-                                                         consolidated=False)
+                                                         consolidated=False, encoding=encoding)
+
+
+def _never_started(out: Path, spec: SweepSpec) -> bool:
+    """Whether ``out`` is a geoswim sweep store of *another* spec in which no block ever
+    finished (e.g. one left by a spec whose values then failed): it holds no results, so it
+    may be replaced."""
+    try:
+        grp = zarr.open_group(out, mode="r")
+        fp = grp.attrs.get(_HASH_ATTR)
+        done = grp["chunk_done"][:] if fp is not None else None
+    except (FileNotFoundError, KeyError, zarr.errors.GroupNotFoundError, ValueError):
+        return False
+    return fp is not None and fp != spec.fingerprint() and not np.any(np.asarray(done) == 1)
 
 
 def _open_checked(spec: SweepSpec, out: Path) -> zarr.Group:
@@ -150,21 +170,23 @@ def run_sweep(
     if workers is not None and workers < 1:
         raise GeoswimError(f"--workers must be at least 1, got {workers}")
     out = Path(out)
-    bshape = block_shape(spec.shape, spec.chunk_size)
-    n_blocks = len(blocks(spec.shape, bshape))
+    shape = spec.shape
+    bshape = block_shape(shape, spec.chunk_size)
+    nb = n_blocks(shape, bshape)
+    if out.exists() and _never_started(out, spec):
+        shutil.rmtree(out)
     if not out.exists():
-        _create_store(spec, out, bshape, n_blocks)
+        _create_store(spec, out, bshape, nb)
     grp = _open_checked(spec, out)
-    done = np.asarray(grp["chunk_done"][:]).astype(bool)
-    todo = [k for k in range(n_blocks) if not done[k]]
-    all_blocks = blocks(spec.shape, bshape)
+    done = np.asarray(grp["chunk_done"][:]) == 1
+    todo = np.flatnonzero(~done).tolist()
     spec_json = spec.to_json()
     names = list(MODELS[spec.model].outputs)
-    bar = tqdm(total=n_blocks, initial=n_blocks - len(todo), unit="chunk", desc="sweep",
+    bar = tqdm(total=nb, initial=nb - len(todo), unit="chunk", desc="sweep",
                disable=not progress, file=sys.stderr, dynamic_ncols=True)
 
     def write(k: int, res: dict[str, np.ndarray]) -> None:
-        sl = all_blocks[k]
+        sl = block_slices(shape, bshape, k)
         for name in names:
             grp[name][sl] = res[name]
         grp["chunk_done"][k] = 1
@@ -177,7 +199,7 @@ def run_sweep(
             _run_dask(spec_json, todo, scheduler, workers, write)
     finally:
         bar.close()
-    return SweepResult(str(out), spec.size, n_blocks, len(todo), n_blocks - len(todo))
+    return SweepResult(str(out), spec.size, nb, len(todo), nb - len(todo))
 
 
 def _init_worker() -> None:

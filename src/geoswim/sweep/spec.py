@@ -17,7 +17,13 @@ A spec names a model, the parameters held fixed and the axes of the grid::
     [axes.ratio]
     values = [0.5, 1.0, 2.0]
 
-The grid is the Cartesian product of the axes, in the order written.
+The grid is the Cartesian product of the axes, in the order written.  Validation happens
+here, before any store exists: names, types, choices, and the admissible range of every
+axis value and fixed value (``frequency > 0``, ``kappa >= 0``, ``cycles`` a whole number
+``>= 1``, ... see each model's :class:`~.models.Param` bounds).  Size cap: a sweep has at most
+:data:`MAX_POINTS` points and :data:`MAX_CHUNKS` blocks (``ceil(points / chunk_size)`` or
+more; each block is a task and a ``chunk_done`` file); larger specs are refused with the
+numbers, so that a typo in ``num`` cannot hang the driver.
 """
 
 from __future__ import annotations
@@ -35,7 +41,24 @@ from ..errors import GeoswimError
 from ..tomlio import describe, read_toml
 from .models import MODELS
 
-__all__ = ["Axis", "SweepSpec", "load_spec"]
+__all__ = ["MAX_CHUNKS", "MAX_POINTS", "Axis", "SweepSpec", "block_shape", "load_spec"]
+
+#: Most grid points a sweep may have.
+MAX_POINTS = 10**8
+#: Most blocks (chunks) a sweep may have.
+MAX_CHUNKS = 10**6
+
+
+def block_shape(shape: tuple[int, ...], chunk_size: int) -> tuple[int, ...]:
+    """Largest C-ordered block with at most ``chunk_size`` points: trailing dims whole first."""
+    out = [1] * len(shape)
+    room = chunk_size
+    for i in range(len(shape) - 1, -1, -1):
+        out[i] = max(1, min(shape[i], room))
+        room = max(1, room // out[i])
+        if out[i] < shape[i]:
+            break
+    return tuple(out)
 
 
 class Axis(BaseModel):
@@ -71,6 +94,11 @@ class Axis(BaseModel):
             raise ValueError("a log axis needs positive start and stop")
         return self
 
+    @property
+    def size(self) -> int:
+        """Number of values (without building the grid)."""
+        return len(self.values) if self.values is not None else int(self.num)
+
     def grid(self) -> np.ndarray:
         """The axis's values as a float array."""
         if self.values is not None:
@@ -103,12 +131,25 @@ class SweepSpec(BaseModel):
             raise ValueError(f"parameters {sorted(both)} are both fixed and swept")
         m.check_axes(list(self.axes))
         m.check_fixed(self.fixed)
+        sizes = [a.size for a in self.axes.values()]
+        points = math.prod(sizes)
+        if points > MAX_POINTS:
+            raise ValueError(f"the grid has {points:.4g} points ({' x '.join(map(str, sizes))})"
+                             f", more than the cap of {MAX_POINTS:.0e}: use fewer values per "
+                             "axis or split the sweep")
+        chunks = math.prod(math.ceil(n / b) for n, b in
+                           zip(sizes, block_shape(tuple(sizes), self.chunk_size), strict=True))
+        if chunks > MAX_CHUNKS:
+            raise ValueError(f"the grid needs {chunks:.4g} chunks, more than the cap of "
+                             f"{MAX_CHUNKS:.0e}: raise chunk_size (now {self.chunk_size})")
+        for name, ax in self.axes.items():
+            m.check_values(name, ax.grid(), f"axes.{name}")
         return self
 
     # -- derived -----------------------------------------------------------------------------
     @property
     def shape(self) -> tuple[int, ...]:
-        return tuple(a.grid().size for a in self.axes.values())
+        return tuple(a.size for a in self.axes.values())
 
     @property
     def size(self) -> int:
