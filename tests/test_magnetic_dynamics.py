@@ -90,6 +90,72 @@ def test_rates_satisfy_corrected_thesis_balances(N):
         assert tau == pytest.approx(spring, abs=1e-12)  # restoring side (corrected 4.2c)
 
 
+@pytest.mark.parametrize("N", [1, 2, 3])
+@pytest.mark.parametrize("end", ["head", "tail"])
+def test_si_balances_with_cargo_volumes_and_magnetisations(N, end):
+    """The same corrected balances in SI, built independently of ``nondim()``: per-link
+    volumes and magnetisations enter as the moments ``V_i h_i (m_t t_i + m_n n_i)``, the field
+    as ``B u``, the cargo (Stokes force ``-6 pi mu a v_c`` at its centre, torque
+    ``-8 pi mu a^3 theta'`` of its link) with ``v_c`` by central differences of its position
+    along ``q'``; rates converted by ``x' = L/T_m xbar'``, ``theta' = thetabar'/T_m``."""
+    rng = np.random.default_rng(99 + N)
+    cargo = Cargo(radius=0.3, viscosity=0.05, end=end)
+    ch = MagneticChain(
+        m_t=tuple(rng.uniform(-1, 1, N)), m_n=tuple(rng.uniform(-1, 1, N)),
+        lengths=tuple(rng.uniform(0.5, 1.5, N)), c_t=tuple(rng.uniform(0.05, 0.2, N)),
+        c_n=tuple(rng.uniform(0.2, 0.4, N)),
+        kappa=tuple(rng.uniform(0.005, 0.05, N - 1)) if N > 1 else 0.0,
+        rest_angles=tuple(rng.uniform(-0.5, 0.5, N - 1)) if N > 1 else 0.0,
+        volume=tuple(rng.uniform(0.5, 2, N)), magnetization=tuple(rng.uniform(0.3, 3, N)),
+        field_scale=0.7, cargo=cargo)
+    nd = ch.nondim()
+    qbar = rng.normal(size=N + 2)
+    u = rng.normal(size=2)
+    q = ch.to_si_state(qbar)
+    qd = dyn.rates(nd, qbar, u) / ch.T_m
+    qd[:2] *= ch.L
+    B = ch.field_scale * u
+    ell, ct, cn = (np.asarray(ch.param(k)) for k in ("lengths", "c_t", "c_n"))
+    m_t, m_n = np.asarray(ch.param("m_t")), np.asarray(ch.param("m_n"))
+    Vh = np.asarray(ch.param("volume")) * np.asarray(ch.param("magnetization"))
+    kappa, rest = np.asarray(ch.param("kappa")), np.asarray(ch.param("rest_angles"))
+
+    def points(q):
+        t = np.stack([np.cos(q[2:]), np.sin(q[2:])], axis=-1) * ell[:, None]
+        return np.vstack([q[:2], q[:2] + np.cumsum(t, axis=0)])
+
+    def centre(q):
+        pts, th = points(q), q[2:]
+        if end == "head":
+            return pts[0] - cargo.radius * np.array([np.cos(th[0]), np.sin(th[0])])
+        return pts[-1] + cargo.radius * np.array([np.cos(th[-1]), np.sin(th[-1])])
+
+    h = 1e-6
+    vc = (centre(q + h * qd) - centre(q - h * qd)) / (2 * h)
+    Fc = -cargo.translational_drag * vc
+    link_c = 0 if end == "head" else N - 1
+    tau_c_spin = -cargo.rotational_drag * qd[2 + link_c]
+    pts, th, thd = points(q), q[2:], qd[2:]
+    pd = [qd[:2] + sum(ell[j] * thd[j] * np.array([-np.sin(th[j]), np.cos(th[j])])
+                       for j in range(i)) for i in range(N)]
+    M = Vh[:, None] * (m_t[:, None] * np.stack([np.cos(th), np.sin(th)], axis=-1)
+                       + m_n[:, None] * np.stack([-np.sin(th), np.cos(th)], axis=-1))
+    tau_m = M[:, 0] * B[1] - M[:, 1] * B[0]
+    wrench = [[link_wrench_world(pts[i], pd[i], th[i], thd[i], ell[i],
+                                 RFTDrag(c_t=ct[i], c_n=cn[i]), pts[k]) for k in range(N)]
+              for i in range(N)]
+    scale = np.max(np.abs(Fc)) + np.max(np.abs(tau_m)) + 1.0
+    Ftot = sum(wrench[i][0][0] for i in range(N)) + Fc
+    np.testing.assert_allclose(Ftot, 0.0, atol=1e-8 * scale)
+    for k in range(N):
+        tau = sum(wrench[i][k][1] + tau_m[i] for i in range(k, N))
+        if link_c >= k:  # the cargo rides on a link of the sub-chain k..N
+            d = centre(q) - pts[k]
+            tau += d[0] * Fc[1] - d[1] * Fc[0] + tau_c_spin
+        spring = kappa[k - 1] * (th[k] - th[k - 1] - rest[k - 1]) if k else 0.0
+        assert tau == pytest.approx(spring, abs=1e-8 * scale)
+
+
 def test_no_spring_means_no_drift_and_spring_is_restoring():
     nd = MagneticChain(m_t=(0.5, 1.0, 0.2)).nondim()
     q = RNG.normal(size=(20, 5))

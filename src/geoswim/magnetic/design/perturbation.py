@@ -202,7 +202,9 @@ def simulate_cycles(chains: NondimChain | list[NondimChain], omega: float | Arra
         np.asarray(q0, dtype=float), (B, N + 2))
     te = np.arange(cycles + 1)[None, :] * (2 * math.pi / om[:, None])
     P = np.stack([c.packed() for c in chains])
-    Y, status, _ = integrate_batch(P, segs, Q0, te, method="DP5", rtol=rtol, atol=atol,
+    # DP8: at rtol 1e-10 it needs 2.5x fewer evaluations than DP5 for a smaller error
+    # (docs/magnetic_design.md, "Findings on the numerical tools")
+    Y, status, _ = integrate_batch(P, segs, Q0, te, method="DP8", rtol=rtol, atol=atol,
                                    n_links=N)
     if np.any(status != 0):
         raise GeoswimError(f"{int(np.sum(status != 0))} trajectories failed to integrate")
