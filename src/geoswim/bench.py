@@ -12,9 +12,11 @@ Cases (``quick=True`` shrinks each for CI):
   2)``, ``u_trans`` at 8 Hz, ``B0 = 1 T``), 100 cycles, rtol 1e-8 / atol 1e-10.  Reference:
   SciPy DOP853 at rtol 1e-12 (quick: the compiled DP8 at rtol 1e-13).
 * ``magnetic_batch``: 100 frequencies (1-100 Hz) x 100 ratios ``m_t2/m_t1`` (0.1-10, log),
-  20 cycles, rtol 1e-6 / atol 1e-8, on all threads; the baseline is timed on a seeded sample
-  of 100 trajectories and extrapolated linearly; errors on that sample against the compiled
-  DP8 at rtol 1e-12.  The same batch on 1 and on 2 threads gives the scaling.
+  20 cycles, rtol 1e-6 / atol 1e-8, in grid order (all 1 Hz trajectories first; the kernel
+  schedules dynamically); the baseline is timed on a seeded sample of 100 trajectories and
+  extrapolated linearly; errors on that sample against the compiled DP8 at rtol 1e-12.  The
+  same batch on 1 and on 2 threads, interleaved three times (best of each), gives the
+  scaling.
 * ``translation_3d``: the 3D swimmer's translation gait (Eq. 3.19-3.20), 200 cycles; geoswim's
   Magnus-4 (200 steps per cycle) against ``solve_ivp`` on ``(R, p)`` with the NumPy local
   connection, rtol 1e-8 / atol 1e-10; reference: Magnus-4 at 3200 steps per cycle (its error
