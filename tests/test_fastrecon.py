@@ -106,3 +106,16 @@ def test_bad_input_is_refused():
         fastrecon.ChainArrays.pack([chain, CHAINS["planar5-ref1"]])
     with pytest.raises(GeoswimError, match="save"):
         fastrecon.reconstruct_batch(chain, gaits.circle([0, 0], 0.3), save="some")
+
+
+def test_whole_cycles_compose_as_powers_of_one_cycle():
+    """Left invariance: n whole cycles from the identity move the body by g_cycle^n.  Checks
+    the reuse of one period's step maps against a single fully evaluated cycle."""
+    from geoswim.bodies import swimmer3d
+    from geoswim.fastrecon import reconstruct_batch
+    from geoswim.gaits import get_gait
+
+    chain, gait = swimmer3d(), get_gait("translation").with_period(1.7)
+    one = reconstruct_batch(chain, gait, cycles=1, steps_per_cycle=64, t0=0.3).g_final[0]
+    six = reconstruct_batch(chain, gait, cycles=6, steps_per_cycle=64, t0=0.3).g_final[0]
+    np.testing.assert_allclose(six, np.linalg.matrix_power(one, 6), atol=1e-11)

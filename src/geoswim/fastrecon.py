@@ -414,9 +414,29 @@ def _se3_exp(x, G):
 
 
 @njit(cache=True)
-def _magnus_one(off, gc, gs, period, t0, h, n, L, e, axes, offs, res, eta, ref, planar, g0,
-                save_all, G_all, O_all, G_fin, O_fin):
-    """One trajectory: ``n`` Magnus-4 steps of size ``h`` from ``t0`` and pose ``g0 (4, 4)``."""
+def _compose_step(g, E, gn, odo, dodo):
+    """``g <- g E`` (4x4, through the scratch ``gn``) and ``odo += dodo``."""
+    for i in range(4):
+        for j in range(4):
+            acc = 0.0
+            for m in range(4):
+                acc += g[i, m] * E[m, j]
+            gn[i, j] = acc
+    for i in range(4):
+        for j in range(4):
+            g[i, j] = gn[i, j]
+    for a in range(6):
+        odo[a] += dodo[a]
+
+
+@njit(cache=True)
+def _magnus_one(off, gc, gs, period, t0, h, n, per, L, e, axes, offs, res, eta, ref, planar,
+                g0, save_all, G_all, O_all, G_fin, O_fin):
+    """One trajectory: ``n`` Magnus-4 steps of size ``h`` from ``t0`` and pose ``g0 (4, 4)``.
+
+    ``per > 0`` says that ``per`` steps span the gait's period exactly: ``xi(t)`` is then
+    periodic in the step index, and the step maps of the first period serve every later one
+    (the connection, the expensive part, is evaluated for one period only)."""
     nj = off.size
     d = 3 if planar else 6
     W = np.empty(L.size * 48 + 9 + 3 + 4 * 36 + 6 * nj + 6 + 9)
@@ -427,6 +447,7 @@ def _magnus_one(off, gc, gs, period, t0, h, n, L, e, axes, offs, res, eta, ref, 
     x2 = np.empty(6)
     om = np.empty(6)
     E = np.empty((4, 4))
+    dodo = np.empty(6)
     g = g0.copy()
     gn = np.empty((4, 4))
     odo = np.zeros(6)
@@ -436,7 +457,17 @@ def _magnus_one(off, gc, gs, period, t0, h, n, L, e, axes, offs, res, eta, ref, 
         G_all[0] = g
         for a in range(6):
             O_all[0, a] = 0.0
+    E_per = np.empty((per, 4, 4))
+    D_per = np.empty((per, 6))
     for s in range(n):
+        if per > 0 and s >= per:
+            q = s % per
+            _compose_step(g, E_per[q], gn, odo, D_per[q])
+            if save_all:
+                G_all[s + 1] = g
+                for a in range(6):
+                    O_all[s + 1, a] = odo[a]
+            continue
         t = t0 + h * s
         _body_twist(t + c1 * h, off, gc, gs, period, L, e, axes, offs, res, eta, ref, planar,
                     A, W, al, ad, x1)
@@ -454,17 +485,12 @@ def _magnus_one(off, gc, gs, period, t0, h, n, L, e, axes, offs, res, eta, ref, 
         om[4] = h / 2 * (x1[4] + x2[4]) + k * (x1[5] * x2[3] - x1[3] * x2[5])
         om[5] = h / 2 * (x1[5] + x2[5]) + k * (x1[3] * x2[4] - x1[4] * x2[3])
         _se3_exp(om, E)
-        for i in range(4):
-            for j in range(4):
-                acc = 0.0
-                for m in range(4):
-                    acc += g[i, m] * E[m, j]
-                gn[i, j] = acc
-        for i in range(4):
-            for j in range(4):
-                g[i, j] = gn[i, j]
         for a in range(6):
-            odo[a] += h / 2 * (x1[a] + x2[a])
+            dodo[a] = h / 2 * (x1[a] + x2[a])
+        if per > 0:
+            E_per[s] = E
+            D_per[s] = dodo
+        _compose_step(g, E, gn, odo, dodo)
         if save_all:
             G_all[s + 1] = g
             for a in range(6):
@@ -474,11 +500,11 @@ def _magnus_one(off, gc, gs, period, t0, h, n, L, e, axes, offs, res, eta, ref, 
 
 
 @njit(cache=True, parallel=True)
-def _magnus_batch(ci, OFF, GC, GS, PER, T0, H, n, L, e, axes, offs, res, eta, ref, planar, g0,
-                  save_all, G_all, O_all, G_fin, O_fin):
+def _magnus_batch(ci, OFF, GC, GS, PER, T0, H, n, per, L, e, axes, offs, res, eta, ref, planar,
+                  g0, save_all, G_all, O_all, G_fin, O_fin):
     for b in prange(OFF.shape[0]):
         c = ci[b]
-        _magnus_one(OFF[b], GC[b], GS[b], PER[b], T0[b], H[b], n, L[c], e[c], axes[c],
+        _magnus_one(OFF[b], GC[b], GS[b], PER[b], T0[b], H[b], n, per, L[c], e[c], axes[c],
                     offs[c], res[c], eta[c], ref, planar, g0, save_all, G_all[b], O_all[b],
                     G_fin[b], O_fin[b])
 
@@ -616,9 +642,10 @@ def reconstruct_fourier(
     O_all = np.empty((B, n + 1, 6) if save_all else (B, 1, 6))
     G_fin = np.empty((B, 4, 4))
     O_fin = np.empty((B, 6))
-    _magnus_batch(ci, OFF, GC, GS, PER, T0, H, n, ca.lengths, ca.link_axis, ca.axes, ca.offsets,
-                  ca.res, ca.eta, ca.reference, ca.planar, g_init, save_all, G_all, O_all,
-                  G_fin, O_fin)
+    per = steps_per_cycle if abs(cycles * steps_per_cycle - n) < 1e-9 else 0
+    _magnus_batch(ci, OFF, GC, GS, PER, T0, H, n, per, ca.lengths, ca.link_axis, ca.axes,
+                  ca.offsets, ca.res, ca.eta, ca.reference, ca.planar, g_init, save_all, G_all,
+                  O_all, G_fin, O_fin)
     rows = _PLANAR if ca.planar else np.arange(6)
     t = T0[:, None] + H[:, None] * np.arange(n + 1)
     return BatchReconstruction(
