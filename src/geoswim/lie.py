@@ -26,6 +26,7 @@ __all__ = [
     "SE3",
     "SO3",
     "LieGroup",
+    "as_array",
     "bracket",
     "skew",
     "unskew",
@@ -36,7 +37,7 @@ Array = NDArray[np.float64]
 _SMALL = 1e-6
 
 
-def _arr(x: ArrayLike) -> Array:
+def as_array(x: ArrayLike) -> Array:
     """``x`` as a float array, keeping complex input complex (for complex-step derivatives)."""
     x = np.asarray(x)
     return x if np.iscomplexobj(x) else x.astype(float, copy=False)
@@ -44,7 +45,7 @@ def _arr(x: ArrayLike) -> Array:
 
 def skew(w: ArrayLike) -> Array:
     """The 3x3 cross-product matrix ``[w]_x`` with ``[w]_x v = w x v``; shape (..., 3, 3)."""
-    w = _arr(w)
+    w = as_array(w)
     out = np.zeros((*w.shape[:-1], 3, 3), dtype=w.dtype)
     out[..., 0, 1] = -w[..., 2]
     out[..., 0, 2] = w[..., 1]
@@ -57,7 +58,7 @@ def skew(w: ArrayLike) -> Array:
 
 def unskew(m: ArrayLike) -> Array:
     """Inverse of :func:`skew` (takes the antisymmetric part first)."""
-    m = _arr(m)
+    m = as_array(m)
     return 0.5 * np.stack(
         [m[..., 2, 1] - m[..., 1, 2], m[..., 0, 2] - m[..., 2, 0], m[..., 1, 0] - m[..., 0, 1]],
         axis=-1,
@@ -78,8 +79,8 @@ def _series_coeffs(theta: Array) -> tuple[Array, Array, Array]:
 
 def bracket(x: ArrayLike, y: ArrayLike) -> Array:
     """Matrix commutator ``[X, Y] = X Y - Y X`` over leading axes."""
-    x = _arr(x)
-    y = _arr(y)
+    x = as_array(x)
+    y = as_array(y)
     return x @ y - y @ x
 
 
@@ -118,7 +119,7 @@ class _SO3:
 
     def exp(self, w: ArrayLike) -> Array:
         """Rodrigues: ``exp([w]) = I + a [w] + b [w]^2``, ``a = sin t/t``, ``b = (1-cos t)/t^2``."""
-        w = _arr(w)
+        w = as_array(w)
         theta = np.linalg.norm(w, axis=-1)
         a, b, _ = _series_coeffs(theta)
         W = skew(w)
@@ -126,7 +127,7 @@ class _SO3:
 
     def log(self, R: ArrayLike) -> Array:
         """Rotation vector of ``R``, angle in [0, pi]; robust near 0 and pi."""
-        R = _arr(R)
+        R = as_array(R)
         cos_t = np.clip((np.trace(R, axis1=-2, axis2=-1) - 1) / 2, -1.0, 1.0)
         theta = np.arccos(cos_t)
         v = unskew(R)  # = sin(theta) * axis
@@ -152,20 +153,20 @@ class _SO3:
         return out
 
     def inverse(self, R: ArrayLike) -> Array:
-        return np.swapaxes(_arr(R), -1, -2).copy()
+        return np.swapaxes(as_array(R), -1, -2).copy()
 
     def compose(self, a: ArrayLike, b: ArrayLike) -> Array:
-        return _arr(a) @ _arr(b)
+        return as_array(a) @ as_array(b)
 
     def Ad(self, R: ArrayLike) -> Array:
-        return _arr(R).copy()
+        return as_array(R).copy()
 
     def ad(self, w: ArrayLike) -> Array:
         return skew(w)
 
     def left_jacobian(self, w: ArrayLike) -> Array:
         """``V(w) = I + b [w] + c [w]^2``, the map with ``p = V(w) v`` in SE(3)'s exp."""
-        w = _arr(w)
+        w = as_array(w)
         theta = np.linalg.norm(w, axis=-1)
         _, b, c = _series_coeffs(theta)
         W = skew(w)
@@ -181,22 +182,22 @@ class _SE3:
     matrix_size: int = 4
 
     def hat(self, xi: ArrayLike) -> Array:
-        xi = _arr(xi)
+        xi = as_array(xi)
         out = np.zeros((*xi.shape[:-1], 4, 4), dtype=xi.dtype)
         out[..., :3, :3] = skew(xi[..., 3:])
         out[..., :3, 3] = xi[..., :3]
         return out
 
     def vee(self, X: ArrayLike) -> Array:
-        X = _arr(X)
+        X = as_array(X)
         return np.concatenate([X[..., :3, 3], unskew(X[..., :3, :3])], axis=-1)
 
     def identity(self, shape: tuple[int, ...] = ()) -> Array:
         return np.broadcast_to(np.eye(4), (*shape, 4, 4)).copy()
 
     def from_rp(self, R: ArrayLike, p: ArrayLike) -> Array:
-        R = _arr(R)
-        p = _arr(p)
+        R = as_array(R)
+        p = as_array(p)
         shape = np.broadcast_shapes(R.shape[:-2], p.shape[:-1])
         g = self.identity(shape).astype(np.result_type(R, p))
         g[..., :3, :3] = R
@@ -204,7 +205,7 @@ class _SE3:
         return g
 
     def exp(self, xi: ArrayLike) -> Array:
-        xi = _arr(xi)
+        xi = as_array(xi)
         w = xi[..., 3:]
         g = self.identity(xi.shape[:-1])
         g[..., :3, :3] = SO3.exp(w)
@@ -212,22 +213,22 @@ class _SE3:
         return g
 
     def log(self, g: ArrayLike) -> Array:
-        g = _arr(g)
+        g = as_array(g)
         w = SO3.log(g[..., :3, :3])
         V = SO3.left_jacobian(w)
         v = np.linalg.solve(V, g[..., :3, 3][..., None])[..., 0]
         return np.concatenate([v, w], axis=-1)
 
     def inverse(self, g: ArrayLike) -> Array:
-        g = _arr(g)
+        g = as_array(g)
         Rt = np.swapaxes(g[..., :3, :3], -1, -2)
         return self.from_rp(Rt, -np.einsum("...ij,...j->...i", Rt, g[..., :3, 3]))
 
     def compose(self, g: ArrayLike, h: ArrayLike) -> Array:
-        return _arr(g) @ _arr(h)
+        return as_array(g) @ as_array(h)
 
     def Ad(self, g: ArrayLike) -> Array:
-        g = _arr(g)
+        g = as_array(g)
         R = g[..., :3, :3]
         out = np.zeros((*g.shape[:-2], 6, 6), dtype=g.dtype)
         out[..., :3, :3] = R
@@ -236,7 +237,7 @@ class _SE3:
         return out
 
     def ad(self, xi: ArrayLike) -> Array:
-        xi = _arr(xi)
+        xi = as_array(xi)
         out = np.zeros((*xi.shape[:-1], 6, 6), dtype=xi.dtype)
         W = skew(xi[..., 3:])
         out[..., :3, :3] = W
@@ -253,7 +254,7 @@ class _SE2:
     matrix_size: int = 3
 
     def hat(self, xi: ArrayLike) -> Array:
-        xi = _arr(xi)
+        xi = as_array(xi)
         out = np.zeros((*xi.shape[:-1], 3, 3), dtype=xi.dtype)
         out[..., 0, 1] = -xi[..., 2]
         out[..., 1, 0] = xi[..., 2]
@@ -262,14 +263,14 @@ class _SE2:
         return out
 
     def vee(self, X: ArrayLike) -> Array:
-        X = _arr(X)
+        X = as_array(X)
         return np.stack([X[..., 0, 2], X[..., 1, 2], 0.5 * (X[..., 1, 0] - X[..., 0, 1])], axis=-1)
 
     def identity(self, shape: tuple[int, ...] = ()) -> Array:
         return np.broadcast_to(np.eye(3), (*shape, 3, 3)).copy()
 
     def from_xytheta(self, x: ArrayLike, y: ArrayLike, theta: ArrayLike) -> Array:
-        x, y, theta = np.broadcast_arrays(*(_arr(a) for a in (x, y, theta)))
+        x, y, theta = np.broadcast_arrays(*(as_array(a) for a in (x, y, theta)))
         g = self.identity(x.shape)
         c, s = np.cos(theta), np.sin(theta)
         g[..., 0, 0], g[..., 0, 1], g[..., 1, 0], g[..., 1, 1] = c, -s, s, c
@@ -277,12 +278,12 @@ class _SE2:
         return g
 
     def to_xytheta(self, g: ArrayLike) -> Array:
-        g = _arr(g)
+        g = as_array(g)
         return np.stack([g[..., 0, 2], g[..., 1, 2], np.arctan2(g[..., 1, 0], g[..., 0, 0])], -1)
 
     def exp(self, xi: ArrayLike) -> Array:
         """``exp(hat(v, w)) = [[R(w), V(w) v], [0, 1]]``, ``V = [[a, -b w], [b w, a]]``."""
-        xi = _arr(xi)
+        xi = as_array(xi)
         w = xi[..., 2]
         a, b, _ = _series_coeffs(np.abs(w))
         bw = b * w
@@ -292,7 +293,7 @@ class _SE2:
         return g
 
     def log(self, g: ArrayLike) -> Array:
-        g = _arr(g)
+        g = as_array(g)
         w = np.arctan2(g[..., 1, 0], g[..., 0, 0])
         a, b, _ = _series_coeffs(np.abs(w))
         bw = b * w
@@ -301,7 +302,7 @@ class _SE2:
         return np.stack([(a * px + bw * py) / det, (-bw * px + a * py) / det, w], axis=-1)
 
     def inverse(self, g: ArrayLike) -> Array:
-        g = _arr(g)
+        g = as_array(g)
         out = g.copy()
         Rt = np.swapaxes(g[..., :2, :2], -1, -2)
         out[..., :2, :2] = Rt
@@ -309,10 +310,10 @@ class _SE2:
         return out
 
     def compose(self, g: ArrayLike, h: ArrayLike) -> Array:
-        return _arr(g) @ _arr(h)
+        return as_array(g) @ as_array(h)
 
     def Ad(self, g: ArrayLike) -> Array:
-        g = _arr(g)
+        g = as_array(g)
         out = np.zeros((*g.shape[:-2], 3, 3), dtype=g.dtype)
         out[..., :2, :2] = g[..., :2, :2]
         out[..., 0, 2] = g[..., 1, 2]
@@ -321,7 +322,7 @@ class _SE2:
         return out
 
     def ad(self, xi: ArrayLike) -> Array:
-        xi = _arr(xi)
+        xi = as_array(xi)
         out = np.zeros((*xi.shape[:-1], 3, 3), dtype=xi.dtype)
         out[..., 0, 1] = -xi[..., 2]
         out[..., 1, 0] = xi[..., 2]

@@ -40,6 +40,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import GeoswimError
+from ..lie import as_array
 from .model import NondimChain
 
 __all__ = [
@@ -68,12 +69,6 @@ Array = NDArray[np.float64]
 STEP = 1e-30
 
 
-def _arr(x: ArrayLike) -> NDArray:
-    """``x`` as a float array, or a complex one if it is complex (complex-step safe)."""
-    a = np.asarray(x)
-    return a.astype(np.result_type(a, float), copy=False)
-
-
 @runtime_checkable
 class NonUniformField(Protocol):
     """A field varying in space: ``B(x, t)`` and its Jacobian ``dB_k/dx_j`` (Eq. 2.23)."""
@@ -84,7 +79,7 @@ class NonUniformField(Protocol):
 
 
 def _theta(nd: NondimChain, q: ArrayLike) -> tuple[Array, Array]:
-    q = _arr(q)
+    q = as_array(q)
     if q.shape[-1] != nd.n_links + 2:
         raise GeoswimError(f"state needs {nd.n_links + 2} entries, got {q.shape[-1]}")
     return q, q[..., 2:]
@@ -100,7 +95,7 @@ def link_points(nd: NondimChain, q: ArrayLike) -> Array:
 
 def link_jacobians(nd: NondimChain, theta: ArrayLike) -> Array:
     """``J_i``: ``(p_i', theta_i') = J_i q'``, shape ``(..., N, 3, N + 2)``."""
-    th = _arr(theta)
+    th = as_array(theta)
     N = nd.n_links
     J = np.zeros((*th.shape[:-1], N, 3, N + 2), dtype=th.dtype)
     nvec = np.stack([-np.sin(th), np.cos(th)], axis=-1) * nd.ell[:, None]  # l_j n_j
@@ -115,7 +110,7 @@ def link_jacobians(nd: NondimChain, theta: ArrayLike) -> Array:
 
 def link_resistance(nd: NondimChain, theta: ArrayLike) -> Array:
     """World-frame RFT resistance ``K_i`` about each link's start, shape ``(..., N, 3, 3)``."""
-    th = _arr(theta)
+    th = as_array(theta)
     c, s = np.cos(th), np.sin(th)
     ell, ct, cn = nd.ell, nd.ct, nd.cn
     K = np.empty((*th.shape, 3, 3), dtype=th.dtype)
@@ -146,7 +141,7 @@ def _cargo_jacobian(nd: NondimChain, theta: Array) -> tuple[Array, int]:
 
 def resistance_matrix(nd: NondimChain, theta: ArrayLike) -> Array:
     """Generalised resistance ``A = sum_i J_i^T K_i J_i`` (+ cargo), ``(..., N+2, N+2)``."""
-    th = _arr(theta)
+    th = as_array(theta)
     J = link_jacobians(nd, th)
     A = np.einsum("...iab,...ibc,...icd->...ad", np.swapaxes(J, -1, -2),
                   link_resistance(nd, th), J)
@@ -159,7 +154,7 @@ def resistance_matrix(nd: NondimChain, theta: ArrayLike) -> Array:
 
 def magnetic_moments(nd: NondimChain, theta: ArrayLike) -> Array:
     """World-frame moments ``M_i = m_t t_i + m_n n_i`` (Eq. 2.24), shape ``(..., N, 2)``."""
-    th = _arr(theta)
+    th = as_array(theta)
     c, s = np.cos(th), np.sin(th)
     return np.stack([nd.mt * c - nd.mn * s, nd.mt * s + nd.mn * c], axis=-1)
 
@@ -169,7 +164,7 @@ def input_matrix(nd: NondimChain, theta: ArrayLike) -> Array:
 
     The torque ``M_i x B = M_x B_y - M_y B_x`` (Eq. 2.27) acts on ``theta_i``.
     """
-    th = _arr(theta)
+    th = as_array(theta)
     M = magnetic_moments(nd, th)
     Qm = np.zeros((*th.shape[:-1], nd.n_links + 2, 2), dtype=th.dtype)
     Qm[..., 2:, 0] = -M[..., 1]
@@ -179,14 +174,14 @@ def input_matrix(nd: NondimChain, theta: ArrayLike) -> Array:
 
 def spring_energy(nd: NondimChain, theta: ArrayLike) -> Array:
     """``U = 1/2 sum_k alpha_k (theta_k - theta_{k-1} - phi_k)^2``."""
-    th = _arr(theta)
+    th = as_array(theta)
     phi = np.diff(th, axis=-1) - nd.rest[1:]
     return 0.5 * np.sum(nd.alpha[1:] * phi**2, axis=-1)
 
 
 def spring_force(nd: NondimChain, theta: ArrayLike) -> Array:
     """``-dU/dq`` (Hooke's law, Eq. 4.1, on both links of each joint), ``(..., N + 2)``."""
-    th = _arr(theta)
+    th = as_array(theta)
     tau = nd.alpha[1:] * (np.diff(th, axis=-1) - nd.rest[1:])
     Q = np.zeros((*th.shape[:-1], nd.n_links + 2), dtype=th.dtype)
     Q[..., 3:] -= tau
@@ -197,7 +192,7 @@ def spring_force(nd: NondimChain, theta: ArrayLike) -> Array:
 def angle_affine(nd: NondimChain, theta: ArrayLike) -> tuple[Array, Array]:
     """Drift ``f`` ``(..., N+2)`` and input matrix ``G`` ``(..., N+2, 2)`` (Eq. 4.3) as
     functions of the link angles ``theta (..., N)`` alone (the field is uniform)."""
-    th = _arr(theta)
+    th = as_array(theta)
     A = resistance_matrix(nd, th)
     rhs = np.concatenate([spring_force(nd, th)[..., None], input_matrix(nd, th)], axis=-1)
     sol = np.linalg.solve(A, rhs)
@@ -207,7 +202,7 @@ def angle_affine(nd: NondimChain, theta: ArrayLike) -> tuple[Array, Array]:
 def angle_rates(nd: NondimChain, theta: ArrayLike, u: ArrayLike) -> Array:
     """``q' = f(theta) + G(theta) u`` ``(..., N+2)`` for a uniform field ``u = (Bx, By)``."""
     f, G = angle_affine(nd, theta)
-    return f + np.einsum("...ab,...b->...a", G, _arr(u))
+    return f + np.einsum("...ab,...b->...a", G, as_array(u))
 
 
 def control_affine(nd: NondimChain, q: ArrayLike) -> tuple[Array, Array]:
@@ -262,5 +257,5 @@ def nonuniform_rates(nd: NondimChain, q: ArrayLike, t: float, field: NonUniformF
 def dissipation(nd: NondimChain, q: ArrayLike, qdot: ArrayLike) -> Array:
     """Viscous dissipation ``q'^T A q'`` (the power the fluid absorbs)."""
     q, th = _theta(nd, q)
-    qd = _arr(qdot)
+    qd = as_array(qdot)
     return np.einsum("...a,...ab,...b->...", qd, resistance_matrix(nd, th), qd)
