@@ -73,6 +73,29 @@ def _rms(v, n):
     return math.sqrt(acc / n)
 
 
+@njit(cache=True, _nrt=False)
+def _stages(tab_a, tab_c, s0, s1, t, hh, y, K, ytmp, P, N, seg, k, A, Q, W):
+    """Runge-Kutta stages ``s0 <= s < s1``: ``K[s] = f(t + c_s h, y + h sum_r a_sr K[r])``."""
+    n = y.size
+    for s in range(s0, s1):
+        for i in range(n):
+            acc = 0.0
+            for r in range(s):
+                acc += tab_a[s, r] * K[r, i]
+            ytmp[i] = y[i] + hh * acc
+        _rhs(t + tab_c[s] * hh, ytmp, P, N, seg, k, A, Q, W, K[s])
+
+
+@njit(cache=True, _nrt=False)
+def _combine(tab_b, ns, y, K, hh, out):
+    """``out = y + h sum_{r < ns} b_r K[r]``."""
+    for i in range(y.size):
+        acc = 0.0
+        for r in range(ns):
+            acc += tab_b[r] * K[r, i]
+        out[i] = y[i] + hh * acc
+
+
 @njit(cache=True)
 def _integrate_one(method, y0, t0, t_eval, P, N, seg, nseg, rtol, atol, max_steps, Y):
     """Integrate one trajectory; fill ``Y[j] = y(t_eval[j])``.  Returns (status, nfev).
@@ -151,18 +174,8 @@ def _integrate_one(method, y0, t0, t_eval, P, N, seg, nseg, rtol, atol, max_step
             for i in range(n):
                 K[0, i] = f[i]
             if method == 0:
-                for s in range(1, 6):
-                    for i in range(n):
-                        acc = 0.0
-                        for r in range(s):
-                            acc += _A5[s, r] * K[r, i]
-                        ytmp[i] = y[i] + hh * acc
-                    _rhs(t + _C5[s] * hh, ytmp, P, N, seg, k, A, Q, W, K[s])
-                for i in range(n):
-                    acc = 0.0
-                    for r in range(6):
-                        acc += _B5[r] * K[r, i]
-                    ynew[i] = y[i] + hh * acc
+                _stages(_A5, _C5, 1, 6, t, hh, y, K, ytmp, P, N, seg, k, A, Q, W)
+                _combine(_B5, 6, y, K, hh, ynew)
                 _rhs(tn, ynew, P, N, seg, k, A, Q, W, fnew)
                 nfev += 6
                 for i in range(n):
@@ -174,18 +187,8 @@ def _integrate_one(method, y0, t0, t_eval, P, N, seg, nseg, rtol, atol, max_step
                     err[i] = hh * acc / sc[i]
                 enorm = _rms(err, n)
             else:
-                for s in range(1, 12):
-                    for i in range(n):
-                        acc = 0.0
-                        for r in range(s):
-                            acc += _A8[s, r] * K[r, i]
-                        ytmp[i] = y[i] + hh * acc
-                    _rhs(t + _C8[s] * hh, ytmp, P, N, seg, k, A, Q, W, K[s])
-                for i in range(n):
-                    acc = 0.0
-                    for r in range(12):
-                        acc += _B8[r] * K[r, i]
-                    ynew[i] = y[i] + hh * acc
+                _stages(_A8, _C8, 1, 12, t, hh, y, K, ytmp, P, N, seg, k, A, Q, W)
+                _combine(_B8, 12, y, K, hh, ynew)
                 _rhs(tn, ynew, P, N, seg, k, A, Q, W, fnew)
                 nfev += 12
                 e5 = 0.0
@@ -219,13 +222,7 @@ def _integrate_one(method, y0, t0, t_eval, P, N, seg, nseg, rtol, atol, max_step
         # dense output for requested times in (t, tn]
         if j < m and t_eval[j] <= tn:
             if method == 1:
-                for s in range(13, 16):
-                    for i in range(n):
-                        acc = 0.0
-                        for r in range(s):
-                            acc += _A8[s, r] * K[r, i]
-                        ytmp[i] = y[i] + hh * acc
-                    _rhs(t + _C8[s] * hh, ytmp, P, N, seg, k, A, Q, W, K[s])
+                _stages(_A8, _C8, 13, 16, t, hh, y, K, ytmp, P, N, seg, k, A, Q, W)
                 nfev += 3
                 for i in range(n):
                     dy = ynew[i] - y[i]
