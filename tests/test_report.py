@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 from PIL import Image
 
-from geoswim.report.items import _THESIS_ITEMS
+from geoswim.report.items import THESIS_ITEMS
 
 #: The issue's budget for ``--quick`` is 1 minute on 2 cores; the test allows twice that for
 #: a shared CI machine and fails beyond it.
@@ -43,7 +43,7 @@ def test_every_thesis_item_is_produced_or_missing(report):
     _, summary, _, stdout, _ = report
     produced, missing = set(summary["items"]), set(summary["missing"])
     assert not produced & missing
-    for name, title in _THESIS_ITEMS:
+    for name, title in THESIS_ITEMS:
         assert name in produced | missing, f"{name} neither produced nor listed missing"
         if name in missing:
             assert summary["missing"][name]["title"] == title

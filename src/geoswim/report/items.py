@@ -12,9 +12,10 @@ import pkgutil
 
 from .core import ITEMS, MISSING
 
-__all__ = ["ITEMS", "MISSING"]
+__all__ = ["ITEMS", "MISSING", "THESIS_ITEMS"]
 
-_THESIS_ITEMS = [
+#: The thesis's reproducible items, in the thesis's order (the report's order).
+THESIS_ITEMS = [
     ("fig3.2", "Fig. 3.2: minimum singular value of the controllability Lie algebra"),
     ("fig3.3", "Fig. 3.3: connection curvature functions of the 3D swimmer"),
     ("fig3.4", "Fig. 3.4: translation gait over the curvature functions"),
@@ -40,6 +41,6 @@ for _info in sorted(pkgutil.iter_modules(_package.__path__), key=lambda m: m.nam
     if _info.name.startswith("items_"):
         importlib.import_module(f"{__package__}.{_info.name}")
 
-for _name, _title in _THESIS_ITEMS:
+for _name, _title in THESIS_ITEMS:
     if _name not in ITEMS:
         MISSING.setdefault(_name, (_title, "capability not built yet"))
