@@ -18,6 +18,13 @@ def _save(fig, out: Path, name: str) -> str:
     return name
 
 
+def _signed_area(theta: np.ndarray) -> float:
+    """Shoelace area ``1/2 sum (x_i y_{i+1} - x_{i+1} y_i)`` of a closed sampled loop
+    ``(M, 2)``: positive counter-clockwise."""
+    x, y = theta[:, 0], theta[:, 1]
+    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+
+
 @item("fig4.7", "Fig. 4.7: perturbation theory against simulation")
 def fig4_7(out: Path, quick: bool) -> ItemResult:
     from ..magnetic.design.perturbation import expand, simulate_cycles, three_link
@@ -39,8 +46,9 @@ def fig4_7(out: Path, quick: bool) -> ItemResult:
     return ItemResult(
         thesis="asymptotic displacement per cycle agrees very well with full simulation "
                "across frequency (gamma=2, beta=3)",
-        geoswim=(f"eps={eps}: max relative error {rel.max():.2e} over omega T_m in "
-                 f"[0.3, 100]; peak {asym[k]:.3e} L/cycle near omega T_m = {om[k]:.3g}"),
+        geoswim=(f"eps={eps}: max relative error {100 * rel.max():.3f} % (at omega T_m = "
+                 f"{om[int(np.argmax(rel))]:.3g}) over omega T_m in [0.3, 100]; peak "
+                 f"{asym[k]:.3e} L/cycle near omega T_m = {om[k]:.3g}"),
         difference="none qualitatively; the error is O(eps^2) relative (tested)",
         explanation=("uses the corrected Eq. 4.17 (full quadratic form, theta2 term kept); "
                      "the printed double sum over i != j would double the cross terms and "
@@ -55,36 +63,48 @@ def opt3link(out: Path, quick: bool) -> ItemResult:
     from ..magnetic.design.optimize import DEFAULT_OMEGA, asymptotic_optimum, brute_force
     from ..magnetic.design.plot import plot_landscape
 
-    w, eps = DEFAULT_OMEGA, 0.1
+    w, eps, th = DEFAULT_OMEGA, 0.1, 4.54
     starts = (30.0,) if quick else (1.0, 10.0, 100.0)
     opt = asymptotic_optimum(3, w, eps, starts=starts)
     pr = asymptotic_optimum(3, w, eps, starts=starts, printed=True)
-    g = np.array([15.0, 30.0, 60.0]) if quick else np.linspace(10, 100, 10)
-    b = np.array([100.0]) if quick else np.linspace(10, 100, 10)
-    ds = brute_force(g, b, w, eps, cycles=3 if quick else 5)
-    fig, _ = plot_landscape(ds.displacement_per_cycle, opt.ratios)
+    cycles = 3 if quick else 5
+    g = np.geomspace(0.5, 100, 5 if quick else 16)
+    ds = brute_force(g, g, w, eps, cycles=cycles)
+    at_thesis = brute_force([th], [th], w, eps, cycles=cycles).attrs["best_displacement"]
+    fig, _ = plot_landscape(
+        ds.displacement_per_cycle, opt.ratios, thesis=(th, th),
+        title=(rf"full simulation (steady cycle), $\omega T_m = {w:.3f}$, "
+               rf"$\epsilon = {eps:g}$, $u = (1, \epsilon \sin\omega t)$, $m_1 = 1$"))
     ds.to_netcdf(out / "opt3link.nc", engine="h5netcdf")
     a = ds.attrs
     return ItemResult(
         thesis="gamma = beta = 4.54 (fmincon on the asymptotic expression, D = [0, 100])",
         geoswim=(f"omega T_m = {w:.3f}, eps = {eps}: asymptotic optimum gamma = "
                  f"{opt.ratios[0]:.2f}, beta = {opt.ratios[1]:.2f}, "
-                 f"{opt.displacement_per_cycle:.4e} L/cycle; brute-force grid best gamma = "
-                 f"{a['best_gamma']:.0f}, beta = {a['best_beta']:.0f}, "
-                 f"{a['best_displacement']:.4e} L/cycle; Eq. 4.17 as printed: gamma = "
-                 f"{pr.ratios[0]:.2f}, beta = {pr.ratios[1]:.2f}"),
-        difference="4.54/4.54 not reproduced: beta sits on the upper bound 100 at every omega",
-        explanation=("at fixed m1 a stronger link 3 always helps (time rescaling: m -> lam m "
-                     "is omega -> omega/lam), so the optimum is on the boundary; an interior "
-                     "optimum needs a normalisation (fixed total moment or field) the thesis "
-                     "does not state, see docs/magnetic_design.md"),
+                 f"{opt.displacement_per_cycle:.4e} L/cycle; full-simulation grid "
+                 f"({g.size}x{g.size}, log-spaced 0.5..100) best gamma = "
+                 f"{a['best_gamma']:.3g}, beta = {a['best_beta']:.3g}, "
+                 f"{a['best_displacement']:.4e} L/cycle; at the thesis's (4.54, 4.54): "
+                 f"{at_thesis:.4e} L/cycle ({at_thesis / a['best_displacement']:.0%} of the "
+                 f"grid best); Eq. 4.17 as printed: gamma = {pr.ratios[0]:.2f}, beta = "
+                 f"{pr.ratios[1]:.2f}"),
+        difference=("4.54/4.54 not reproduced: beta sits on the upper bound 100, by the "
+                    "asymptotics at every omega T_m tried (0.5 to 47.75) and by full "
+                    "simulation on the grid here"),
+        explanation=("an empirical finding, not a derived one: the problem as stated (m1 = 1, "
+                     "ratios in [0, 100]) has no interior optimum in beta; the thesis most "
+                     "likely normalised the moments (e.g. fixed total moment or field), "
+                     "which it does not state, see docs/magnetic_design.md"),
         files=[_save(fig, out, "opt3link.png"), "opt3link.nc"],
-        data={"asymptotic": opt.as_dict(), "printed_eq_4_17": pr.as_dict(), "grid": dict(a)},
+        data={"asymptotic": opt.as_dict(), "printed_eq_4_17": pr.as_dict(), "grid": dict(a),
+              "at_thesis_optimum": at_thesis},
     )
 
 
 @item("fig4.8", "Fig. 4.8: curl J of the two-link swimmer with the limit cycle")
 def fig4_8(out: Path, quick: bool) -> ItemResult:
+    from matplotlib.path import Path as MplPath
+
     from ..gaits import ellipse
     from ..magnetic.design import decoupling as dc
     from ..magnetic.design.optimize import DEFAULT_OMEGA
@@ -104,26 +124,45 @@ def fig4_8(out: Path, quick: bool) -> ItemResult:
     cyc = Lc[0]
     sim_lc = cyc[-1, :2] - cyc[0, :2]
     area_lc = dc.area_integral(nd, dc.fourier_loop(cyc[:-1, 2:], T, order=40), 48, 512)
+    lc = cyc[:-1, 2:]
+    orient = math.copysign(1.0, _signed_area(lc))  # -1: clockwise
+    enclosed = orient * area_lc  # iint of curl J over the region, counter-clockwise
+    T1, T2 = np.meshgrid(ds.theta1.values, ds.theta2.values, indexing="ij")
+    inside = MplPath(lc).contains_points(np.c_[T1.ravel(), T2.ravel()]).reshape(T1.shape)
+    cx_in = ds.curl_J.sel(component="x").values[inside]
+    cx_in = cx_in[np.isfinite(cx_in)]
     eq = ellipse((5 * math.pi / 4, 3 * math.pi / 4), (0.5, 0.25), angle=math.pi / 4)
     area_eq = dc.area_integral(nd, eq)
     eq_pts = eq.sample(200)
     eq_pts = (eq_pts + math.pi) % (2 * math.pi) - math.pi
-    fig, _ = plot_curl(ds, {"u_trans limit cycle": (cyc[:-1, 2:], "w"),
-                            "Eq. 4.23 loop (wrapped)": (eq_pts, "k")})
+    delta = dc.moment_phases(nd)
+    fig, _ = plot_curl(ds, {"u_trans limit cycle (clockwise)": (lc, "w"),
+                            "Eq. 4.23 loop (wrapped, counter-clockwise)": (eq_pts, "k")},
+                       singular=float(delta[1] - delta[0]),
+                       singular_label=r"$H$ singular: $\theta_1-\theta_2=k\pi$ ($m_n=0$)")
     ds.to_netcdf(out / "fig4_8.nc", engine="h5netcdf")
+    turn = "clockwise" if orient < 0 else "counter-clockwise"
     return ItemResult(
-        thesis=("the white u_trans limit cycle encloses net positive curl J_x and zero "
-                "curl J_y area: translation along X_w; Eq. 4.22 p(T) = -iint curl J"),
-        geoswim=(f"limit cycle (m = 0.5, 1; omega T_m = {w:.3f}): area integral "
-                 f"{area_lc[0]:.6e} L vs simulation {sim_lc[0]:.6e} L per cycle (y: "
-                 f"{area_lc[1]:.1e}); Eq. 4.23 loop: {area_eq[0]:.4e} L per cycle"),
-        difference=("agrees; the limit cycle runs clockwise, so the minus sign of Eq. 4.22 "
-                    "holds for it but not in general; the integrand is p', not p"),
-        explanation=("Delta p = oint J dtheta = + iint curl J over the counter-clockwise "
-                     "enclosed region (exact: p is a world-frame position); the limit cycle "
-                     "crosses theta1 = theta2 where H is singular but J stays bounded"),
+        thesis=("the white u_trans limit cycle covers a net positive area of curl J_x and "
+                "zero area of curl J_y: translation along X_w; Eq. 4.22 p(T) = -iint curl J"),
+        geoswim=(f"limit cycle (m = 0.5, 1; omega T_m = {w:.3f}) runs {turn} and lies in "
+                 f"the blue band: curl J_x in [{cx_in.min():.3f}, {cx_in.max():.3f}] inside "
+                 f"it, iint over its region {enclosed[0]:.4e} L (curl J_y: "
+                 f"{enclosed[1]:.1e}); oint J dtheta = {area_lc[0]:.6e} L vs simulation "
+                 f"{sim_lc[0]:.6e} L per cycle; Eq. 4.23 loop: {area_eq[0]:.4e} L per cycle"),
+        difference=("contradicts the thesis's reading of the figure: the enclosed curl J_x is "
+                    "negative, not positive; the conclusions agree (translation along +X_w, "
+                    "zero curl J_y area, no net y motion)"),
+        explanation=("Delta p = oint J dtheta = + iint curl J over counter-clockwise regions "
+                     "(exact: p is a world-frame position). The limit cycle runs clockwise, "
+                     "so Delta p = - (negative area) > 0: the printed minus sign of Eq. 4.22 "
+                     "holds only for clockwise loops, and its integrand should be p', not p. "
+                     "The loop crosses theta1 = theta2, where H is singular but J stays "
+                     "bounded"),
         files=[_save(fig, out, "fig4_8.png"), "fig4_8.nc"],
-        data={"limit_cycle_area": area_lc, "limit_cycle_sim": sim_lc, "eq423_area": area_eq},
+        data={"limit_cycle_area": area_lc, "limit_cycle_sim": sim_lc,
+              "limit_cycle_orientation": orient, "limit_cycle_enclosed_curl": enclosed,
+              "eq423_area": area_eq},
     )
 
 
@@ -141,7 +180,9 @@ def fig4_9(out: Path, quick: bool) -> ItemResult:
     cycles = 3 if quick else 10
     t, Y = simulate_design(des, cycles)
     d = (Y[-1, :2] - Y[0, :2]) / cycles
-    fig, _ = plot_inverse(t, Y, des.field(t))
+    fig, _ = plot_inverse(t, Y, des.field(t), title=(
+        "Fig. 4.9: field from Eq. 4.24 tracking the Eq. 4.23 loop "
+        f"(m = 0.5, 1; period 1 s; {cycles} cycles)"))
     data = {"displacement_per_cycle": d, "max_field": des.max_field,
             "min_det_H": des.min_det_H, "min_distance_to_singular": des.min_distance}
     extra = ""

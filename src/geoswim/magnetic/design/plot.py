@@ -26,56 +26,102 @@ def plot_frequency(omega, asymptotic, simulated, eps: float, ax=None):
     return fig, ax
 
 
-def plot_landscape(values: xr.DataArray, optimum=None, ax=None):
-    """Displacement per cycle over ``(gamma, beta)`` with the optimum marked."""
+def _edges(c) -> np.ndarray:
+    """Cell edges around positive, increasing centres ``c``: geometric midpoints (log axes)."""
+    c = np.asarray(c, dtype=float)
+    if c.size == 1:
+        return c[0] * np.array([0.8, 1.25])
+    mid = np.sqrt(c[1:] * c[:-1])
+    return np.r_[c[0] ** 2 / mid[0], mid, c[-1] ** 2 / mid[-1]]
+
+
+def plot_landscape(values: xr.DataArray, optimum=None, ax=None, *, thesis=None,
+                   title: str | None = None):
+    """Displacement per cycle over ``(gamma, beta)`` (log axes, positive ratios) with the
+    ``optimum`` and the ``thesis``'s point, each ``(gamma, beta)``, marked."""
     plt = _plt()
     fig, ax = (plt.subplots(figsize=(6, 5)) if ax is None else (ax.figure, ax))
-    m = ax.pcolormesh(values.beta, values.gamma, values.values, shading="auto")
+    m = ax.pcolormesh(_edges(values.beta), _edges(values.gamma), values.values)
     fig.colorbar(m, ax=ax, label=r"$\Delta x$ per cycle [L]")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
     if optimum is not None:
-        ax.plot(optimum[1], optimum[0], "r*", ms=12, label="asymptotic optimum")
-        ax.legend()
+        ax.plot(optimum[1], optimum[0], "r*", ms=13, mec="k", label="asymptotic optimum")
+    if thesis is not None:
+        ax.plot(thesis[1], thesis[0], "wo", ms=9, mec="k",
+                label=rf"thesis $\gamma=\beta={thesis[0]:g}$")
+    if optimum is not None or thesis is not None:
+        ax.legend(loc="lower left", fontsize=9)
     ax.set_xlabel(r"$\beta = m_3/m_1$")
     ax.set_ylabel(r"$\gamma = m_2/m_1$")
+    if title:
+        ax.set_title(title, fontsize=10)
     return fig, ax
 
 
-def plot_curl(ds: xr.Dataset, loops: dict | None = None):
-    """Fig. 4.8: both components of ``curl J`` with loops ``{label: (theta (M, 2), colour)}``."""
+def plot_curl(ds: xr.Dataset, loops: dict | None = None, singular: float | None = None,
+              singular_label: str = r"$H$ singular: $\theta_1-\theta_2=k\pi$"):
+    """Fig. 4.8: both components of ``curl J`` with loops ``{label: (theta (M, 2), colour)}``
+    and, with ``singular = c``, the singular lines ``theta1 - theta2 = c + k pi`` (dashed; the
+    one through the centre labelled ``theta1 = theta2`` when ``c = 0``).  One legend below the
+    panels on a grey background, so that white and black loops both show."""
     plt = _plt()
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.6))
+    fig, axes = plt.subplots(1, 2, figsize=(11, 5.2), layout="constrained")
+    lo, hi = float(ds.theta1[0]), float(ds.theta1[-1])
     for ax, comp in zip(axes, ("x", "y"), strict=True):
         v = ds.curl_J.sel(component=comp).values
         lim = np.nanpercentile(np.abs(v), 99)
         m = ax.pcolormesh(ds.theta1, ds.theta2, v.T, cmap="RdBu_r", vmin=-lim, vmax=lim,
                           shading="auto")
-        fig.colorbar(m, ax=ax)
+        fig.colorbar(m, ax=ax, label=rf"curl $J_{comp}$ [L/rad$^2$]")
+        if singular is not None:
+            t = np.array([lo, hi])
+            for k in range(-2, 3):
+                ax.plot(t, t - singular - k * np.pi, color="0.25", ls="--", lw=1.0,
+                        label=singular_label if k == 0 else None)
+            if abs(singular) < 1e-12:
+                ax.text(0.55 * hi, 0.55 * hi + 0.25, r"$\theta_1=\theta_2$", rotation=45,
+                        ha="center", va="bottom", fontsize=9, color="0.15")
         for label, (th, colour) in (loops or {}).items():
             ax.plot(np.r_[th[:, 0], th[:1, 0]], np.r_[th[:, 1], th[:1, 1]], color=colour,
                     lw=1.8, label=label)
+        ax.set_xlim(lo, hi)
+        ax.set_ylim(lo, hi)
         ax.set_title(rf"curl $J_{comp}$")
         ax.set_xlabel(r"$\theta_1$")
         ax.set_ylabel(r"$\theta_2$")
         ax.set_aspect("equal")
-    axes[0].legend(loc="lower left", fontsize=8)
+    h, lab = axes[0].get_legend_handles_labels()
+    if h:
+        leg = fig.legend(h, lab, loc="outside lower center", ncol=len(h), fontsize=9,
+                         facecolor="0.6", framealpha=1.0)
+        leg.get_frame().set_edgecolor("0.3")
     return fig, axes
 
 
-def plot_inverse(t, states, field, L: float = 1.0):
+def plot_inverse(t, states, field, L: float = 1.0, title: str | None = None):
     """Fig. 4.9: path of the swimmer, angles and designed field against time."""
     plt = _plt()
-    fig, axes = plt.subplots(1, 3, figsize=(13, 3.8))
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4.2), layout="constrained")
     axes[0].plot(states[:, 0] / L, states[:, 1] / L)
     axes[0].set_xlabel("x [L]")
     axes[0].set_ylabel("y [L]")
     axes[0].set_aspect("equal", adjustable="datalim")
+    axes[0].set_title("path of (x, y)", fontsize=10)
     axes[1].plot(t, states[:, 2], label=r"$\theta_1$")
     axes[1].plot(t, states[:, 3], label=r"$\theta_2$")
     axes[1].set_xlabel("t [s]")
-    axes[1].legend()
+    axes[1].set_ylabel("angle [rad]")
+    axes[1].set_title("link angles", fontsize=10)
     axes[2].plot(t, field[:, 0], label="$B_x$")
     axes[2].plot(t, field[:, 1], label="$B_y$")
     axes[2].set_xlabel("t [s]")
     axes[2].set_ylabel("field [T]")
-    axes[2].legend()
+    axes[2].set_title("designed field (Eq. 4.24)", fontsize=10)
+    for ax in axes[1:]:
+        ax.legend(loc="upper right", ncol=2, fontsize=9, framealpha=0.9)
+        lo, hi = ax.get_ylim()
+        ax.set_ylim(lo, hi + 0.25 * (hi - lo))  # head room for the legend
+    if title:
+        fig.suptitle(title)
     return fig, axes
