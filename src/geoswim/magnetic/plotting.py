@@ -7,8 +7,15 @@ import numpy as np
 __all__ = ["plot_limit_cycle", "plot_sweep", "plot_trajectory"]
 
 
-def plot_trajectory(traj, axes=None):
-    """Head path in units of L and the link angles against time; returns ``(fig, axes)``."""
+def plot_trajectory(traj, axes=None, *, angle_window: tuple[float, float] | None = None,
+                    equal_aspect: bool = True):
+    """Head path in units of L and the link angles against time; returns ``(fig, axes)``.
+
+    ``angle_window = (t0, t1)`` [s] restricts the angle panel to those times (a few field
+    periods show the oscillation that hundreds of cycles render as a solid band);
+    ``equal_aspect=False`` gives the path's y axis its own scale (a small lateral motion
+    along a long straight path is otherwise invisible).
+    """
     import matplotlib.pyplot as plt
 
     if axes is None:
@@ -19,9 +26,14 @@ def plot_trajectory(traj, axes=None):
     axes[0].plot(traj.head[:, 0] / L, traj.head[:, 1] / L, lw=1)
     axes[0].set_xlabel("x / L")
     axes[0].set_ylabel("y / L")
-    axes[0].set_aspect("equal", adjustable="datalim")
+    if equal_aspect:
+        axes[0].set_aspect("equal", adjustable="datalim")
+    t = traj.times
+    m = np.ones(t.shape, bool) if angle_window is None else (
+        (t >= angle_window[0]) & (t <= angle_window[1]))
     for i in range(traj.angles.shape[1]):
-        axes[1].plot(traj.times, traj.angles[:, i], lw=0.8, label=rf"$\theta_{i + 1}$")
+        axes[1].plot(t[m], traj.angles[m, i], ("-", "--", ":", "-.")[i % 4], lw=1.2,
+                     label=rf"$\theta_{i + 1}$")
     axes[1].set_xlabel("t [s]")
     axes[1].set_ylabel("angle [rad]")
     axes[1].legend(loc="best", fontsize="small")

@@ -27,15 +27,20 @@ from ..magnetic import (
     simulate,
     simulate_batch,
     turning_time,
+    u_circle,
 )
 from ..magnetic.analysis import PRINTED_TABLES
 from ..magnetic.paths import centre, circle, rectangle
+from ..magnetic.plotting import plot_trajectory
 from .core import ItemResult, item
 
 #: Sec. 4.3.1's swimmer: m_t = (0.5, 1), no spring, Table 4.1 defaults.
 M_TWO = (0.5, 1.0)
 F_THESIS = 7.6  # Hz, the thesis's operating frequency
+V_THESIS = 0.092  # BL/s, the thesis's average speed at 7.6 Hz (Sec. 4.3.1)
+T422 = 18.12  # L in 100 s, Table 4.2 u_trans (1, 2)
 DIAG = "docs/magnetic_thesis_comparison.md"
+BL = "BL = 2L, the length of the two-link chain"
 
 
 def _chain(**kw) -> MagneticChain:
@@ -45,6 +50,18 @@ def _chain(**kw) -> MagneticChain:
 def _xi_is_cn_chain() -> MagneticChain:
     """Hypothesis (a) of the diagnosis: Table 4.1's xi = 0.1 is c_n, so c_t = 0.05."""
     return _chain(c_t=0.05, c_n=0.1)
+
+
+def _transient_share(ch: MagneticChain, frequency: float, duration: float = 100.0) -> float:
+    """Relative change of the net displacement in ``duration`` from ``theta = 0`` against
+    ``n`` steady cycles, ``| |p(nT) - p(0)| / (n |d_cycle|) - 1 |`` with ``n = round(duration
+    f)`` and ``d_cycle`` the limit cycle's displacement per period (transient's share)."""
+    field = make_input("trans", 1.0, frequency)
+    n = round(duration * frequency)
+    y = simulate_batch(ch, field, np.arange(n + 1) / frequency, rtol=1e-10, atol=1e-12)[0]
+    net = np.hypot(*(y[-1, :2] - y[0, :2])) / ch.L
+    steady = n * float(np.hypot(*limit_cycle(ch, field).displacement_per_cycle))
+    return abs(net / steady - 1)
 
 
 @item("fig4.2", "Fig. 4.2: frequency sweep of the two-link magnetic swimmer")
@@ -57,19 +74,21 @@ def fig4_2(out: Path, quick: bool) -> ItemResult:
     else:
         fr = np.concatenate([np.arange(0.5, 20.0, 0.25), np.arange(20.0, 100.1, 5.0)])
         cycles = 80
-    runs = {"geoswim (xi = c_t, T_m = 0.1 s)": _chain(),
-            "reading (a): xi = c_n (c_t = 0.05)": _xi_is_cn_chain()}
+    runs = {"geoswim: xi read as c_t (c_n = 0.2, T_m = 0.1 s)": _chain(),
+            "xi read as c_n (c_t = 0.05)": _xi_is_cn_chain()}
+    short = ("geoswim", "xi_is_cn")
     sweeps = {k: frequency_sweep(ch, fr, cycles=cycles) for k, ch in runs.items()}
     fig, ax = plt.subplots(figsize=(6.5, 4))
     cols = ["frequency_hz"]
     table = [fr]
-    for (k, ds), c in zip(sweeps.items(), ("C0", "C1"), strict=True):
+    for (k, ds), c, sk in zip(sweeps.items(), ("C0", "C1"), short, strict=True):
         d100 = 100 * ds["average_speed"].values  # steady displacement in T_max = 100 s [L]
         ax.plot(fr, d100, "-o", ms=2.5, color=c, label=k)
         ax.axvline(ds.attrs["peak_frequency"], color=c, lw=0.8, ls="--")
-        cols.append("disp_100s_L " + k.split(" (")[0].split(":")[0])
+        cols.append(f"disp_100s_L_{sk}")
         table.append(d100)
-    ax.plot([F_THESIS], [0.092 * 2 * 100], "k*", ms=12, label="thesis: 7.6 Hz, 0.092 BL/s")
+    ax.plot([F_THESIS], [V_THESIS * 2 * 100], "k*", ms=12,
+            label=f"thesis: {F_THESIS} Hz, {V_THESIS} BL/s (BL = 2L)")
     ax.set_xscale("log")
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel("displacement in 100 s [L]")
@@ -83,30 +102,40 @@ def fig4_2(out: Path, quick: bool) -> ItemResult:
     g, a = sweeps.values()
     pg, sg = g.attrs["peak_frequency"], g.attrs["peak_speed"]
     pa, sa = a.attrs["peak_frequency"], a.attrs["peak_speed"]
+    tr_peak = _transient_share(_chain(), pg)
+    tr_76 = _transient_share(_chain(), F_THESIS)
+    per_v, per_t = V_THESIS * 2 / F_THESIS, T422 / round(100 * F_THESIS)
     return ItemResult(
         thesis=("displacement in T_max = 100 s over 0-100 Hz peaks at 7.6 Hz (~8 Hz); "
                 "v_avg = 0.092 BL/s"),
         geoswim=(f"peak {pg:.2f} Hz, {sg:.3f} L/s = {sg / 2:.3f} BL/s (BL = 2L), i.e. "
                  f"{100 * sg:.1f} L in 100 s; per cycle at the peak {sg / pg:.3f} L. With xi read "
                  f"as c_n: peak {pa:.2f} Hz, {sa / 2:.3f} BL/s"),
-        difference=(f"peak frequency x{F_THESIS / pg:.2f} lower, speed x{sg / 2 / 0.092:.1f} "
+        difference=(f"peak frequency x{F_THESIS / pg:.2f} lower, speed x{sg / 2 / V_THESIS:.1f} "
                     f"higher; reading xi = c_n matches the frequency ({pa:.2f} Hz) but the speed "
-                    f"is then x{sa / 2 / 0.092:.1f} the thesis's"),
+                    f"is then x{sa / 2 / V_THESIS:.1f} the thesis's"),
         explanation=(
-            "Both curves are geoswim's derived model; they differ only in which drag Table "
-            "4.1's xi is. A time-unit change (xi = c_n, Hz vs rad/s, unnormalised m) only "
+            f"{BL}. Both curves are geoswim's derived model; they differ only in which drag "
+            "Table 4.1's xi is (legend: 'xi read as c_n' sets c_n = xi = 0.1, c_t = 0.05). "
+            "A time-unit change (xi = c_n, Hz vs rad/s, unnormalised m) only "
             "rescales the frequency axis: the displacement per cycle at the speed peak is "
             f"invariant ({sg / pg:.3f} L here) while the thesis's numbers imply "
-            f"{0.092 * 2 / F_THESIS:.4f} L per cycle (0.092 BL/s x 2 L / 7.6 Hz), ~5x less. "
+            f"{per_v:.4f} L per cycle from its speed (0.092 BL/s x 2 L / 7.6 Hz) or "
+            f"{per_t:.4f} L from Table 4.2's 18.12 L in 100 s (/ 760 cycles), "
+            f"x{sg / pg / per_v:.1f}-{sg / pg / per_t:.1f} less. "
             "Of the discrete hypotheses tested in scripts/thesis_magnetic_variants.py (xi = "
             "c_n; Eq. 2.18's missing c_n as printed; torques about link ends; spring sign; "
             "100 s from theta = 0 vs steady; BL = L vs 2L), only xi = c_n reproduces 7.6 Hz "
             f"and none gives 0.092 BL/s together with it; see {DIAG}. The transient from "
-            "theta = 0 changes the 100 s displacement by < 1 % (not plotted)."),
+            f"theta = 0 changes the 100 s displacement by {100 * tr_peak:.2f} % at the peak "
+            f"({pg:.2f} Hz) and {100 * tr_76:.2f} % at 7.6 Hz against whole steady cycles "
+            "(not plotted)."),
         files=["fig4_2.png", "fig4_2.csv"],
         data={"peak_frequency_hz": pg, "peak_speed_L_per_s": sg, "peak_speed_BL_per_s": sg / 2,
               "xi_is_cn": {"peak_frequency_hz": pa, "peak_speed_BL_per_s": sa / 2},
-              "cycles": cycles, "n_frequencies": int(fr.size)},
+              "cycles": cycles, "n_frequencies": int(fr.size),
+              "transient_share_at_peak": tr_peak, "transient_share_at_7.6Hz": tr_76,
+              "thesis_per_cycle_L": {"from_0.092_BL_per_s": per_v, "from_table_4.2": per_t}},
     )
 
 
@@ -118,12 +147,11 @@ def fig4_3(out: Path, quick: bool) -> ItemResult:
     field = make_input("trans", 1.0, F_THESIS)
     lc = limit_cycle(ch, field)
     n_paths, cycles = (8, 12) if quick else (24, 30)
-    rng = np.random.default_rng(42)
-    th0 = rng.uniform(-np.pi, np.pi, (n_paths, 2))
-    t = np.linspace(0, cycles / F_THESIS, 40 * cycles + 1)
-    Y = simulate_batch(ch, field, t, q0=th0)
     bs = basin(ch, field, samples=60 if quick else 400, cycles=40 if quick else 60, seed=1,
                fixed_point=lc.fixed_point)
+    th0 = bs["initial"].values[:n_paths]  # the first of the basin's starts are drawn
+    t = np.linspace(0, cycles / F_THESIS, 40 * cycles + 1)
+    Y = simulate_batch(ch, field, t, q0=th0)
     # one period of the cycle itself
     tc = np.linspace(0, 1 / F_THESIS, 201)
     C = simulate(ch, field, tc, q0=lc.fixed_point).angles
@@ -135,7 +163,8 @@ def fig4_3(out: Path, quick: bool) -> ItemResult:
     ax.plot(*lc.fixed_point, "k*", ms=10, label="fixed point of the period map")
     ax.set_xlabel(r"$\theta_1$ [rad]")
     ax.set_ylabel(r"$\theta_2$ [rad]")
-    ax.set_title(f"u_trans at {F_THESIS} Hz, {n_paths} random starts")
+    ax.set_title(f"u_trans at {F_THESIS} Hz: {n_paths} of {bs.sizes['sample']} random "
+                 f"starts shown")
     ax.legend(fontsize="small")
     fig.tight_layout()
     fig.savefig(out / "fig4_3.png", dpi=110)
@@ -158,7 +187,8 @@ def fig4_3(out: Path, quick: bool) -> ItemResult:
                      "(theta_1, theta_2) carries the stability; its fixed point is found by "
                      "Newton and its Jacobian by central differences. Both multipliers are well "
                      "inside the unit circle, so the cycle is exponentially stable; paths are "
-                     "drawn shifted by multiples of 2 pi onto the cycle. The cycle's size "
+                     "drawn shifted by multiples of 2 pi onto the cycle; the drawn paths are "
+                     f"the first {n_paths} of the basin's seeded starts. The cycle's size "
                      f"depends on the drag reading (see {DIAG})."),
         files=["fig4_3.png", "fig4_3.csv"],
         data={"multipliers_modulus": mods.tolist(), "fixed_point": lc.fixed_point.tolist(),
@@ -174,8 +204,12 @@ def fig4_4(out: Path, quick: bool) -> ItemResult:
     T = 20.0 if quick else 100.0
     t = np.linspace(0, T, int(T * F_THESIS * 20) + 1)
     tr = simulate(ch, make_input("trans", 1.0, F_THESIS), t)
-    fig, axes = tr.plot()
-    axes[0].set_title(f"head path, u_trans at {F_THESIS} Hz, {T:g} s")
+    n_show = 4  # field periods shown in the angle panel
+    fig, axes = plot_trajectory(tr, angle_window=(T - n_show / F_THESIS, T), equal_aspect=False)
+    fig.set_size_inches(10, 4)
+    axes[0].set_title(f"head path, u_trans at {F_THESIS} Hz, {T:g} s", fontsize="medium")
+    axes[1].set_title(f"link angles, last {n_show} field periods", fontsize="medium")
+    fig.tight_layout()
     fig.savefig(out / "fig4_4.png", dpi=110)
     plt.close(fig)
     step = 10
@@ -184,17 +218,21 @@ def fig4_4(out: Path, quick: bool) -> ItemResult:
     d = (tr.head[-1] - tr.head[0]) / ch.L
     v = float(np.hypot(*d) / T)
     late = tr.angles[len(t) // 2 :]
+    mean = late.mean(axis=0)
+    mean = np.where(np.abs(mean) < 0.005, 0.0, mean)  # no "-0.00" at the printed 2 decimals
     return ItemResult(
         thesis=("translation along the constant field component (X_w); links stay aligned "
                 "with it; v_avg = 0.092 BL/s at 7.6 Hz"),
         geoswim=(f"over {T:g} s: dx = {d[0]:.2f} L, dy = {d[1]:.3f} L, v_avg = {v:.3f} L/s = "
-                 f"{v / 2:.3f} BL/s; angles oscillate about ({late[:, 0].mean():.2f}, "
-                 f"{late[:, 1].mean():.2f}) rad with amplitudes "
+                 f"{v / 2:.3f} BL/s ({BL}); angles oscillate about ({mean[0]:.2f}, "
+                 f"{mean[1]:.2f}) rad with amplitudes "
                  f"({np.ptp(late[:, 0]) / 2:.2f}, {np.ptp(late[:, 1]) / 2:.2f}) rad"),
-        difference=f"direction and alignment agree; speed x{v / 2 / 0.092:.1f} the thesis's",
+        difference=(f"direction and alignment agree; speed x{v / 2 / V_THESIS:.1f} the "
+                    "thesis's"),
         explanation=("Motion is along +x, the constant component, with the links oscillating "
                      "about it (the 'magnetisation spring'); the head's y oscillates at the "
-                     f"field frequency. The speed factor is the drag/time-scale discrepancy "
+                     f"field frequency (the path plot's y axis has its own scale to show it; "
+                     f"net dy {d[1]:.3f} L). The speed factor is the drag/time-scale discrepancy "
                      f"diagnosed in {DIAG}."),
         files=["fig4_4.png", "fig4_4.csv"],
         data={"duration_s": T, "dx_L": float(d[0]), "dy_L": float(d[1]),
@@ -260,13 +298,17 @@ def fig4_6(out: Path, quick: bool) -> ItemResult:
     fig, axes = plt.subplots(1, 2, figsize=(10, 4.5))
     rows = []
     for ax, (r, c) in zip(axes, res.items(), strict=True):
-        tr = c["trajectory"]
+        # circle() samples once per field cycle; redraw the same run with 40 samples a cycle
+        T = c["trajectory"].times[-1]
+        t = np.linspace(0, T, 40 * round(T * F_THESIS) + 1)
+        tr = simulate(ch, u_circle(1.0, F_THESIS, c["w_slow"]), t)
         p = centre(ch, tr.states)
-        ax.plot(*(tr.head / ch.L).T, lw=0.6, label="head")
-        ax.plot(*p.T, lw=1.2, label="centroid")
+        ax.plot(*(tr.head / ch.L).T, lw=0.5, label="head")
+        ax.plot(*p.T, lw=1.0, label="centroid")
         phi = np.linspace(0, 2 * np.pi, 200)
         ax.plot(c["centre"][0] + c["radius"] * np.cos(phi),
-                c["centre"][1] + c["radius"] * np.sin(phi), "k:", lw=1, label="fitted circle")
+                c["centre"][1] + c["radius"] * np.sin(phi), "k:", lw=1.2,
+                label="circle fitted to the\ncentroid once per cycle")
         ax.set_aspect("equal", adjustable="datalim")
         ax.set_title(f"w_slow = w/{r:g}: R = {c['radius']:.3f} L")
         ax.set_xlabel("x / L")
@@ -281,6 +323,7 @@ def fig4_6(out: Path, quick: bool) -> ItemResult:
                header="ratio,w_slow_rad_s,radius_L,predicted_radius_L,fit_rms_L,"
                       "net_displacement_L")
     a, b = res[20.0], res[200.0]
+    v0 = a["predicted_radius"] * a["w_slow"]  # steady u_trans speed [L/s] at 7.6 Hz
     return ItemResult(
         thesis=("u_circle = R(w_slow t) u_trans (Eq. 4.10): w_slow = w/20 turns (nearly) in "
                 "place, w_slow = w/200 traces a circle"),
@@ -294,27 +337,60 @@ def fig4_6(out: Path, quick: bool) -> ItemResult:
         explanation=("Following the slowly rotating constant component, the swimmer moves at "
                      "its steady speed v0 along it, so it traces a circle of radius ~ "
                      "v0 / w_slow: ten times smaller for w/20 (plus a lag, hence the larger "
-                     "measured radius). The radii scale with v0, which is ~5x the thesis's "
-                     f"(see {DIAG})."),
+                     f"measured radius). The radii scale with v0 = {v0:.3f} L/s = "
+                     f"{v0 / 2:.3f} BL/s ({BL}) at {F_THESIS} Hz, x{v0 / 2 / V_THESIS:.1f} the "
+                     f"thesis's {V_THESIS} BL/s (as in fig4.4; see {DIAG})."),
         files=["fig4_6.png", "fig4_6.csv"],
-        data={"w20": {k: v for k, v in a.items() if k != "trajectory"},
+        data={"v0_L_per_s": v0,
+              "w20": {k: v for k, v in a.items() if k != "trajectory"},
               "w200": {k: v for k, v in b.items() if k != "trajectory"}},
     )
 
 
-def _tables_html(tabs) -> str:
+#: Tolerances (rtol, atol) of the single-input rows' convergence check; the tables themselves
+#: are ``regenerate_tables``' default rtol 1e-8, atol 1e-10.
+TOLERANCES = ((1e-8, 1e-10), (1e-10, 1e-12), (1e-12, 1e-14))
+SINGLE = ("sin", "sin8")  # B = (0, sin wt), (0, 8 sin wt): one field direction only
+
+
+def _single_input(ds, rtol: float, atol: float) -> np.ndarray:
+    """Net displacement [L] in ``ds.duration`` from ``theta = 0`` of the single-input rows of
+    a regenerated table, recomputed at ``rtol``/``atol`` (same chains and fields as
+    ``regenerate_tables``: ``m_t = ratios / max``, the table's ``kappa``)."""
+    f, kappa = ds.attrs["frequency"], ds.attrs["kappa"]
+    rows = [r for r in SINGLE if r in ds["input"].values]
+    cols = [tuple(float(v) for v in c.strip("()").split(",")) for c in ds["magnetization"].values]
+    chains = [MagneticChain(m_t=tuple(np.asarray(c) / max(c)), kappa=kappa)
+              for _ in rows for c in cols]
+    fields = [make_input(r, 1.0, f) for r in rows for _ in cols]
+    te = np.arange(round(ds.attrs["duration"] * f) + 1) / f
+    Y = simulate_batch(chains, fields, te, rtol=rtol, atol=atol)
+    return np.hypot(*(Y[:, -1, :2] - Y[:, 0, :2]).T).reshape(len(rows), len(cols))
+
+
+def _printed(v: float) -> str:
+    """A printed table value as the thesis prints it (shortest repr: 20.525, 0.104)."""
+    return f"{v:g}"
+
+
+def _tables_html(tabs, single) -> str:
     parts = []
     for name, ds in tabs.items():
         cols = list(ds["magnetization"].values)
         head = "".join(f"<th>{c}</th>" for c in cols)
         body = []
         for inp in ds["input"].values:
-            cells = "".join(
-                f"<td>{float(ds.printed.sel(input=inp, magnetization=c)):.4g} / "
-                f"{float(ds.displacement.sel(input=inp, magnetization=c)):.4g}</td>"
-                for c in cols)
-            body.append(f"<tr><th>{inp}</th>{cells}</tr>")
-        parts.append(f"<h3>Table {name} (printed / geoswim, L in 100 s)</h3><table border=1>"
+            cells = []
+            for j, c in enumerate(cols):
+                g = float(ds.displacement.sel(input=inp, magnetization=c))
+                if inp in SINGLE:
+                    k = list(single[name]["rows"]).index(inp)
+                    g = single[name]["d"][-1][k, j]
+                cells.append(f"<td>{_printed(float(ds.printed.sel(input=inp, magnetization=c)))}"
+                             f" / {g:.4g}</td>")
+            body.append(f"<tr><th>{inp}</th>{''.join(cells)}</tr>")
+        parts.append(f"<h3>Table {name} (printed / geoswim, L in 100 s; (0, sin) and "
+                     f"(0, 8 sin) rows at rtol {TOLERANCES[-1][0]:g})</h3><table border=1>"
                      f"<tr><th>input</th>{head}</tr>{''.join(body)}</table>")
     return "\n".join(parts)
 
@@ -323,54 +399,115 @@ def _tables_html(tabs) -> str:
 def tables4_2_5(out: Path, quick: bool) -> ItemResult:
     names = ("4.2", "4.3") if quick else ("4.2", "4.3", "4.4", "4.5")
     tabs = regenerate_tables(frequency=F_THESIS, tables=names)
+    single = {n: {"rows": [r for r in SINGLE if r in ds["input"].values],
+                  "d": [_single_input(ds, rt, at) for rt, at in TOLERANCES]}
+              for n, ds in tabs.items()}
+    tol_cols = ",".join(f"single_input_L_rtol{rt:g}" for rt, _ in TOLERANCES)
     rows = ["table,input,magnetization,printed,geoswim_displacement_L,dx_L,dy_L,"
-            "steady_per_cycle_L"]
+            f"steady_per_cycle_L,{tol_cols}"]
     for name, ds in tabs.items():
         for inp in ds["input"].values:
-            for c in ds["magnetization"].values:
+            for j, c in enumerate(ds["magnetization"].values):
                 s = ds.sel(input=inp, magnetization=c)
-                rows.append(f"{name},{inp},\"{c}\",{float(s.printed):.6g},"
+                if inp in SINGLE:
+                    k = single[name]["rows"].index(inp)
+                    extra = ",".join(f"{d[k, j]:.6g}" for d in single[name]["d"])
+                else:
+                    extra = "," * (len(TOLERANCES) - 1)
+                rows.append(f"{name},{inp},\"{c}\",{_printed(float(s.printed))},"
                             f"{float(s.displacement):.6g},{float(s.dx):.6g},{float(s.dy):.6g},"
-                            f"{float(s.per_cycle):.6g}")
+                            f"{float(s.per_cycle):.6g},{extra}")
     (out / "tables4_2-4_5.csv").write_text("\n".join(rows) + "\n")
-    html = _tables_html(tabs)
+    html = _tables_html(tabs, single)
     (out / "tables4_2-4_5.html").write_text(f"<!doctype html><meta charset='utf-8'>{html}")
+
+    def value(n, inp, c):
+        ds = tabs[n]
+        if inp in SINGLE:
+            j = list(ds["magnetization"].values).index(c)
+            return single[n]["d"][-1][single[n]["rows"].index(inp), j]
+        return float(ds.displacement.sel(input=inp, magnetization=c))
+
     text = "; ".join(
         f"T{n} " + ", ".join(
-            f"{inp} " + "/".join(f"{float(ds.displacement.sel(input=inp, magnetization=c)):.3g}"
-                                 for c in ds["magnetization"].values)
+            f"{inp} " + "/".join(f"{value(n, inp, c):.3g}" for c in ds["magnetization"].values)
             for inp in ds["input"].values)
         for n, ds in tabs.items())
+    # spring-free single-input entries: 0 by the driftless argument; the rest: tolerance change
+    free = [(n, np.stack(single[n]["d"])) for n in names if not tabs[n].attrs["spring"]]
+    free_max = np.max([d.max(axis=(1, 2)) for _, d in free], axis=0)
+    spring = np.concatenate([np.stack(single[n]["d"]).reshape(len(TOLERANCES), -1)
+                             for n in names if tabs[n].attrs["spring"]], axis=1)
+    big = spring[-1] > 1e-3
+    spring_rel = float(np.max(np.abs(spring[0, big] / spring[-1, big] - 1)))
+    spring_small = spring[:, ~big].max(axis=1)
+    tol_txt = ", ".join(f"{v:.2g}" for v in free_max)
+    rt_txt = "/".join(f"{rt:g}" for rt, _ in TOLERANCES)
     t2 = tabs["4.2"]
     g12 = float(t2.displacement.sel(input="trans", magnetization="(1, 2)"))
-    sin12 = float(t2.displacement.sel(input="sin", magnetization="(1, 2)"))
+    three = ""
+    if "4.4" in tabs:
+        t4 = tabs["4.4"]
+        r3 = [float(t4.displacement.sel(input="trans", magnetization=c)) / p
+              for c, p in zip(t4["magnetization"].values, PRINTED_TABLES["4.4"]["rows"]["trans"],
+                              strict=True)]
+        three = (f"; three-link Table 4.4 u_trans: geoswim/printed x{r3[0]:.2f} (1,4.54,0), "
+                 f"x{r3[2]:.2f} (1,4.54,4.54), i.e. geoswim is *slower* there while it is "
+                 f"x{g12 / T422:.2f} faster for the two-link (1,2): no single drag or time "
+                 "factor explains both. Consistent with unnormalised thesis magnetisations "
+                 "(Sec. 4.4.1 sets m_t^1 = 1: (1, 4.54, 4.54) is 4.54x geoswim's (0.22, 1, 1) "
+                 "torque, against 2x for the two-link (1, 2)) combined with the unresolved "
+                 f"drag difference, as {DIAG} suggests (not tested as a model change)")
+        cyc = round(100 * F_THESIS)
+        sin8 = single["4.4"]["d"]
+        k8 = single["4.4"]["rows"].index("sin8")
+        per = float(t4.per_cycle.sel(input="sin8", magnetization="(1, 4.54, 4.54)"))
+        three += (f". Table 4.4 (0, 8 sin) (1,4.54,4.54): {sin8[0][k8, 2]:.3g} L at rtol 1e-8 "
+                  f"(the regenerated table's tolerance; 'steady' per-cycle {per:.1e} L, "
+                  f"{sin8[0][k8, 2] / cyc:.1e} L on average over the {cyc} cycles), "
+                  f"{sin8[1][k8, 2]:.2g} at 1e-10, {sin8[2][k8, 2]:.2g} at 1e-12: integration "
+                  "error converging to the exact 0 (no transient: the angles return to 0 at "
+                  "every cycle end)")
     skipped = "" if not quick else " (--quick: Tables 4.4-4.5, the three-link ones, skipped)"
     return ItemResult(
-        thesis="; ".join(f"T{n} " + ", ".join(f"{r} " + "/".join(f"{v:g}" for v in vals)
+        thesis="; ".join(f"T{n} " + ", ".join(f"{r} " + "/".join(_printed(v) for v in vals)
                                               for r, vals in PRINTED_TABLES[n]["rows"].items())
                          for n in names) + " (columns as in the headers, rows in input order)",
-        geoswim=text + " [L in 100 s at 7.6 Hz from theta = 0]" + skipped,
-        difference=(f"Table 4.2 u_trans (1,2): {g12:.2f} vs 18.12 (x{g12 / 18.12:.2f}); zero "
-                    "rows agree; the printed non-zero (0, sin) entries (0.013, 0.104) are 0 "
-                    f"here up to integration error ({sin12:.1e}); three-link and spring "
-                    "entries differ in size, often by large factors"),
+        geoswim=(text + " [L in 100 s at 7.6 Hz from theta = 0; (0, sin) and (0, 8 sin) rows at "
+                 f"rtol {TOLERANCES[-1][0]:g}, atol {TOLERANCES[-1][1]:g}, the others at rtol "
+                 "1e-8]" + skipped),
+        difference=(f"Table 4.2 u_trans (1,2): {g12:.2f} vs {T422} (geoswim x{g12 / T422:.2f}); "
+                    "zero rows agree; every spring-free (0, sin) and (0, 8 sin) entry is 0 here "
+                    f"up to integration error (largest {tol_txt} L at rtol {rt_txt}) where the "
+                    "thesis prints 0.013, 0.104 (Table 4.2) and 0.133/0.03/0.02, "
+                    "3.48/2.4/1.56 (Table 4.4)" + three),
         explanation=(
             "Reading of the garbled tables (docs/magnetic.md): columns in header order "
             "(Table 4.2's displaced '(0,1)' belongs to the header); Tables 4.3-4.5's data rows "
             "are shifted up one line and are shifted back (u_trans, (1,0), (0, sin), "
             "(0, 8 sin)); ratios (1, r) realised as m_t = ratios / max; quantity read as net "
             "displacement in L over 100 s at 7.6 Hz from theta = 0 (18.12 ~ 0.092 BL/s x 100 "
-            "s x 2 L). Spring-free (0, sin) is a driftless single-input system, so its net "
-            "motion over whole cycles is exactly 0: the printed 0.013/0.104 cannot be net "
-            "displacement (perhaps peak excursion). (1,1) u_trans is a pure transient "
+            "s x 2 L, BL = 2L for the two-link chain). Without springs, (0, sin) and "
+            "(0, 8 sin) are driftless single-input systems, q(t) = exp(W(t) g_2) q_0 with "
+            "W = int B_y periodic, so the net motion "
+            "over whole cycles is exactly 0 for two and three links alike: the printed "
+            "non-zero entries of Tables 4.2 and 4.4 in these rows cannot be net displacements "
+            "(perhaps peak excursions). With springs these rows do move; their entries with "
+            f"more than 1e-3 L change by at most {spring_rel:.1e} (relative) from rtol 1e-8 "
+            f"to 1e-12, and the others stay below {spring_small[0]:.1g} / "
+            f"{spring_small[-1]:.1g} L at those tolerances. (1,1) u_trans is a pure transient "
             "(zero steady speed). The (1,2) factor is the drag/time-scale discrepancy of "
             f"Fig. 4.2; no discrete hypothesis reproduces 18.12 (see {DIAG}). (0, 8 sin) "
-            "entries depend on which side the links swing to and are tolerance-sensitive."),
+            "entries depend on which side the links swing to (the thesis's remark)."),
         files=["tables4_2-4_5.csv", "tables4_2-4_5.html"],
         data={n: {"displacement": ds.displacement.values.tolist(),
                   "printed": ds.printed.values.tolist(),
                   "inputs": list(ds["input"].values),
-                  "magnetizations": list(ds["magnetization"].values)}
+                  "magnetizations": list(ds["magnetization"].values),
+                  "single_input_rows": single[n]["rows"],
+                  "single_input_by_rtol": {f"{rt:g}": d.tolist()
+                                           for (rt, _), d in zip(TOLERANCES, single[n]["d"],
+                                                                 strict=True)}}
               for n, ds in tabs.items()},
     )
 
