@@ -12,7 +12,15 @@ import xarray as xr
 
 from ..gaits import FourierGait
 
-__all__ = ["plot_connection", "plot_curvature", "plot_sigma_min"]
+__all__ = ["plot_bvi_error", "plot_connection", "plot_curvature", "plot_sigma_min"]
+
+#: Figure titles of the curvature variables; ``curvature`` is titled by the dataset's ``form``.
+_LABELS = {
+    "curl_A": "curl A (raw odometry, Eq. 3.18)",
+    "bracket": "[A1, A2] (Lie bracket term)",
+    ("curvature", "curl"): "curl A (raw odometry, Eq. 3.18)",
+    ("curvature", "lie"): "DA = curl A - [A1, A2] (Lie form)",
+}
 
 
 def _grid(n_panels: int, ncols: int = 3):
@@ -34,14 +42,15 @@ def _overlay(ax, gaits: Sequence[FourierGait]) -> None:
 
 
 def plot_curvature(ds: xr.Dataset, *, var: str = "curvature",
-                   gaits: Sequence[FourierGait] = ()):
+                   gaits: Sequence[FourierGait] = (), errors: dict | None = None):
     """Heat map per group component of ``ds[var]`` (``curvature``, ``curl_A`` or ``bracket``)
     with optional gait loops overlaid (thesis Figs. 3.3, 3.4); symmetric colour scale per
-    panel, invalid shapes left blank."""
+    panel, invalid shapes left blank. ``errors`` (the arguments of :func:`plot_bvi_error`)
+    adds a last panel with the BVI errors against the gait radius."""
     comps = list(ds.component.values)
-    fig, axes = _grid(len(comps))
+    fig, axes = _grid(len(comps) + (errors is not None))
     a1, a2 = ds.alpha1.values, ds.alpha2.values
-    for ax, c in zip(axes, comps, strict=True):
+    for ax, c in zip(axes, comps, strict=False):
         z = ds[var].sel(component=c).values.T
         v = np.nanmax(np.abs(z)) or 1.0
         im = ax.pcolormesh(a1, a2, z, cmap="RdBu_r", vmin=-v, vmax=v, shading="nearest")
@@ -51,9 +60,34 @@ def plot_curvature(ds: xr.Dataset, *, var: str = "curvature",
         ax.set_xlabel(r"$\alpha_1$")
         ax.set_ylabel(r"$\alpha_2$")
         ax.set_aspect("equal")
-    fig.suptitle(f"{ds.attrs.get('swimmer', '')}: {var} ({ds.attrs.get('form', '')} form)")
+    if errors is not None:
+        plot_bvi_error(ax=axes[-1], **errors)
+    label = _LABELS.get(var) or _LABELS.get((var, ds.attrs.get("form")), var)
+    fig.suptitle(f"{ds.attrs.get('swimmer', '')}: {label}")
     fig.tight_layout()
     return fig
+
+
+def plot_bvi_error(radius, err_curl, err_lie, *, ax=None):
+    """Log-log plot of the BVI errors against the gait radius ``r``, with reference slopes
+    ``r^2`` (expected for ``curl A``, which misses the second-order bracket term) and ``r^3``
+    (the Lie form, exact to second order), each through its series' first point."""
+    import matplotlib.pyplot as plt
+
+    if ax is None:
+        _, ax = plt.subplots(figsize=(4.2, 3.6))
+    r = np.asarray(radius, float)
+    for e, lab, col, p in ((np.asarray(err_curl, float), "curl A", "tab:red", 2),
+                           (np.asarray(err_lie, float), "Lie form", "tab:blue", 3)):
+        ax.loglog(r, e, "o-", color=col, label=f"{lab} BVI")
+        ax.loglog(r, e[0] * (r / r[0]) ** p, "--", color=col, lw=0.9, label=f"~ r^{p}")
+    ax.xaxis.set_minor_formatter(plt.NullFormatter())
+    ax.set_xticks(r, [f"{x:.3g}" for x in r], fontsize=7)
+    ax.set_xlabel("gait radius r [rad]")
+    ax.set_ylabel("max-component |BVI - simulated|")
+    ax.set_title("BVI error per cycle")
+    ax.legend(fontsize=7)
+    return ax.figure
 
 
 def plot_connection(ds: xr.Dataset, *, stride: int = 1, gaits: Sequence[FourierGait] = ()):
