@@ -53,6 +53,38 @@ def _add_jkj(A, ja, jb, K, wa, wb):
     A[wa, wb] += acc
 
 
+@njit(cache=True, _nrt=False)
+def _link_col(a, i, W, out):
+    """Column ``a`` of link ``i``'s Jacobian (start-point velocity, spin) in ``out`` (3,):
+    ``x`` and ``y`` move it rigidly, angles ``theta_j`` (j < i) swing it by ``l_j n_j``
+    (rows of ``W``), its own angle spins it."""
+    if a == 0:
+        out[0], out[1], out[2] = 1.0, 0.0, 0.0
+    elif a == 1:
+        out[0], out[1], out[2] = 0.0, 1.0, 0.0
+    elif a < 2 + i:
+        out[0], out[1], out[2] = W[a - 2, 0], W[a - 2, 1], 0.0
+    else:
+        out[0], out[1], out[2] = 0.0, 0.0, 1.0
+
+
+@njit(cache=True, _nrt=False)
+def _cargo_col(a, end, last, q, W, P, N, rad):
+    """Column ``a`` of the cargo centre's velocity Jacobian ``(x, y)``: at the head
+    (``end == 1``) it sits ``rad`` behind link 1's free end, at the tail ``rad`` beyond
+    link N's end."""
+    if a == 0:
+        return 1.0, 0.0
+    if a == 1:
+        return 0.0, 1.0
+    if end == 1:
+        return rad * math.sin(q[2]), -rad * math.cos(q[2])
+    if a < 2 + last:
+        return W[a - 2, 0], W[a - 2, 1]
+    f = (P[N - 1] + rad) / P[N - 1]
+    return W[N - 1, 0] * f, W[N - 1, 1] * f
+
+
 @njit(cache=True)
 def rates_uniform(q, bx, by, P, N, A, Q, W, out):
     """``out = q'`` for the uniform field ``(bx, by)``; ``A (n, n)``, ``Q (n)``, ``W (N+5, 3)``.
@@ -91,23 +123,9 @@ def rates_uniform(q, bx, by, P, N, A, Q, W, out):
         K[2, 2] = cn * ell * ell * ell / 3
         # columns of J_i that are non-zero: 0, 1, 2..2+i
         for a in range(i + 3):
-            if a == 0:
-                ja[0], ja[1], ja[2] = 1.0, 0.0, 0.0
-            elif a == 1:
-                ja[0], ja[1], ja[2] = 0.0, 1.0, 0.0
-            elif a < 2 + i:
-                ja[0], ja[1], ja[2] = W[a - 2, 0], W[a - 2, 1], 0.0
-            else:
-                ja[0], ja[1], ja[2] = 0.0, 0.0, 1.0
+            _link_col(a, i, W, ja)
             for b in range(i + 3):
-                if b == 0:
-                    jb[0], jb[1], jb[2] = 1.0, 0.0, 0.0
-                elif b == 1:
-                    jb[0], jb[1], jb[2] = 0.0, 1.0, 0.0
-                elif b < 2 + i:
-                    jb[0], jb[1], jb[2] = W[b - 2, 0], W[b - 2, 1], 0.0
-                else:
-                    jb[0], jb[1], jb[2] = 0.0, 0.0, 1.0
+                _link_col(b, i, W, jb)
                 _add_jkj(A, ja, jb, K, a, b)
         mx = P[3 * N + i] * c - P[4 * N + i] * s
         my = P[3 * N + i] * s + P[4 * N + i] * c
@@ -124,29 +142,9 @@ def rates_uniform(q, bx, by, P, N, A, Q, W, out):
         # cargo-centre Jacobian columns (x, y): reuse ja/jb as 2-vectors
         last = 0 if end == 1 else N - 1
         for a in range(last + 3):
-            if a == 0:
-                ax_, ay_ = 1.0, 0.0
-            elif a == 1:
-                ax_, ay_ = 0.0, 1.0
-            elif end == 1:
-                ax_, ay_ = rad * math.sin(q[2]), -rad * math.cos(q[2])
-            elif a < 2 + last:
-                ax_, ay_ = W[a - 2, 0], W[a - 2, 1]
-            else:
-                f = (P[N - 1] + rad) / P[N - 1]
-                ax_, ay_ = W[N - 1, 0] * f, W[N - 1, 1] * f
+            ax_, ay_ = _cargo_col(a, end, last, q, W, P, N, rad)
             for b in range(last + 3):
-                if b == 0:
-                    bx_, by_ = 1.0, 0.0
-                elif b == 1:
-                    bx_, by_ = 0.0, 1.0
-                elif end == 1:
-                    bx_, by_ = rad * math.sin(q[2]), -rad * math.cos(q[2])
-                elif b < 2 + last:
-                    bx_, by_ = W[b - 2, 0], W[b - 2, 1]
-                else:
-                    f = (P[N - 1] + rad) / P[N - 1]
-                    bx_, by_ = W[N - 1, 0] * f, W[N - 1, 1] * f
+                bx_, by_ = _cargo_col(b, end, last, q, W, P, N, rad)
                 A[a, b] += zt * (ax_ * bx_ + ay_ * by_)
         A[2 + last, 2 + last] += zr
     # Cholesky A = L L^T in place (lower triangle), then solve
