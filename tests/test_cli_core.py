@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 
 import numpy as np
 import pytest
@@ -148,3 +149,26 @@ def test_usage_errors_exit_2_without_traceback(capsys, args):
     assert err.startswith("geoswim: error: ")
     assert err.count("\n") == 1  # one line, with the command's help pointer
     assert "--help)" in err
+
+
+def test_budget_options_hold_for_one_call(capsys, monkeypatch):
+    """``--memory-budget``/``--time-budget`` apply to their own call only: the environment is
+    restored afterwards, whether the call succeeded, was refused or the option was bad."""
+    from geoswim.core.budget import MEMORY_ENV, TIME_ENV
+
+    monkeypatch.delenv(MEMORY_ENV, raising=False)
+    monkeypatch.setenv(TIME_ENV, "2h")
+    argv = ["simulate", "swimmer3d", "--gait", "translation", "--steps-per-cycle", "40", "--json"]
+    code, _, err = run(capsys, "--memory-budget", "1K", *argv)
+    assert code == 2
+    assert "budget of 1 KiB" in err, err
+    assert MEMORY_ENV not in os.environ
+    code, _, err = run(capsys, "--time-budget", "1s", "--memory-budget", "1G", *argv)
+    assert code == 0, err
+    code, _, err = run(capsys, "--time-budget", "soon", *argv)
+    assert code == 2
+    assert "--time-budget" in err, err
+    assert os.environ[TIME_ENV] == "2h"
+    assert MEMORY_ENV not in os.environ
+    code, _, err = run(capsys, *argv)  # the default budget again: no carried-over 1K
+    assert code == 0, err

@@ -530,3 +530,111 @@ def test_near_miss_names_get_a_suggestion(tmp_path):
         write(tmp_path, 'kind = "run"\nswimmer = "purcell"\ngait = "translatio"\n'),
         "did you mean 'translation'",
     )
+
+
+# -- strict types: a boolean or a quoted number is not a number --------------------------------
+
+STRICT = {
+    "run duration": (
+        'kind = "run"\nduration = true\nfield = { type = "trans" }\nmagnetic = { m_t = [1, 0] }\n',
+        ["'duration'", "not the boolean true"],
+    ),
+    "run steps": (
+        'kind = "run"\nswimmer = "purcell"\ngait = "translation"\nsteps_per_cycle = false\n',
+        ["'steps_per_cycle'", "not the boolean false"],
+    ),
+    "run cycles string": (
+        'kind = "run"\nswimmer = "purcell"\ngait = "translation"\ncycles = "2"\n',
+        ["'cycles'", "not a string"],
+    ),
+    "magnetic m_t": ('kind = "magnetic"\nm_t = [true, false]\n', ["'m_t[0]'", "'m_t[1]'"]),
+    "magnetic scalar": ('kind = "magnetic"\nm_t = true\n', ["'m_t[0]'", "boolean true"]),
+    "magnetic kappa": ('kind = "magnetic"\nm_t = [1, 0]\nkappa = [true]\n', ["'kappa[0]'"]),
+    "field frequency": (
+        'kind = "field"\ntype = "sinusoid"\namplitude = [1, 0]\nfrequency = true\n',
+        ["'frequency'", "boolean true"],
+    ),
+    "field vector": (
+        'kind = "field"\ntype = "constant"\nB = [1, "0"]\n',
+        ["'B[1]'", "not a string"],
+    ),
+    "swimmer length": (
+        'kind = "swimmer"\npreset = "purcell"\nlink_length = true\n',
+        ["'link_length'", "boolean true"],
+    ),
+    "swimmer joint": (
+        'kind = "swimmer"\nlengths = [1, 1]\n[[joints]]\naxis = [0, 0, true]\n',
+        ["'joints[0].axis[2]'", "boolean true"],
+    ),
+    "gait period": (
+        'kind = "gait"\nperiod = true\n[[alpha]]\noffset = 0.0\n',
+        ["'period'", "boolean true"],
+    ),
+    "gait coefficients": (
+        'kind = "gait"\nperiod = 1\n[[alpha]]\noffset = 0.0\nsin = [false]\n',
+        ["'alpha[0].sin[0]'", "boolean false"],
+    ),
+    "polygon corners": (
+        'kind = "gait"\ntype = "polygon"\ncorners = [[0, 0], [1, true]]\n',
+        ["'corners[1][1]'", "boolean true"],
+    ),
+}
+
+
+@pytest.mark.parametrize("case", list(STRICT))
+def test_booleans_and_strings_are_not_numbers(tmp_path, case):
+    text, parts = STRICT[case]
+    msg = fails(write(tmp_path, text), "must be a number", *parts)
+    assert "\n" not in msg
+
+
+def test_whole_numbers_still_read_as_floats_and_integers(tmp_path):
+    run = load_config(
+        write(
+            tmp_path,
+            'kind = "run"\nswimmer = "swimmer3d"\ngait = "translation"\ncycles = 2\n'
+            "steps_per_cycle = 50.0\n",
+        )
+    )
+    assert (run.cycles, run.steps_per_cycle) == (2.0, 50)
+    assert isinstance(run.steps_per_cycle, int)
+
+
+def test_sweep_values_refuse_strings(tmp_path):
+    from geoswim.sweep.spec import load_spec
+
+    sweep = write(
+        tmp_path,
+        'model = "magnetic"\nchunk_size = "5"\n[axes.frequency]\nstart = "1"\nstop = 2\nnum = 3\n',
+        "s.toml",
+    )
+    with pytest.raises(GeoswimError) as exc:
+        load_spec(sweep)
+    msg = str(exc.value)
+    for part in ("'axes.frequency.start'", "'chunk_size'", "not a string"):
+        assert part in msg, msg
+
+
+# -- reference cycles between run files ------------------------------------------------------
+
+
+def test_run_file_referring_to_itself_is_a_cycle(tmp_path):
+    p = write(tmp_path, 'kind = "run"\nswimmer = "cfg.toml"\ngait = "translation"\n')
+    msg = fails(p, "'swimmer'", "reference cycle: cfg.toml -> cfg.toml")
+    assert "\n" not in msg
+
+
+def test_run_files_referring_to_each_other_name_the_cycle(tmp_path):
+    write(tmp_path, 'kind = "run"\ngait = "c.toml"\nswimmer = "purcell"\n', "b.toml")
+    write(tmp_path, 'kind = "run"\nswimmer = "a.toml"\ngait = "translation"\n', "c.toml")
+    a = write(tmp_path, 'kind = "run"\nswimmer = "b.toml"\ngait = "translation"\n', "a.toml")
+    with pytest.raises(GeoswimError) as exc:
+        load_config(a)
+    msg = str(exc.value)
+    assert "reference cycle: a.toml -> b.toml -> c.toml -> a.toml" in msg, msg
+    assert "\n" not in msg
+    # the same file used twice without a loop is no cycle
+    write(tmp_path, 'kind = "swimmer"\npreset = "swimmer3d"\n', "s.toml")
+    ok = write(tmp_path, 'kind = "run"\nswimmer = "s.toml"\ngait = "translation"\n', "ok.toml")
+    assert load_config(ok).swimmer.name == "swimmer3d"
+    assert load_config(ok).swimmer.name == "swimmer3d"  # nothing left over from the first read

@@ -15,6 +15,7 @@ from types import ModuleType
 import typer
 
 from geoswim.cli._common import check_option_arity
+from geoswim.core.budget import MEMORY_ENV, TIME_ENV
 from geoswim.core.errors import GeoswimError
 
 __all__ = ["app", "magnetic_app", "main"]
@@ -53,6 +54,8 @@ def _budgets(
     """Geometric motion planning and simulation of low-Reynolds-number swimmers."""
     from geoswim.core import budget
 
+    # set in the environment so that worker processes started by this command see them too;
+    # main() restores the previous values when the command ends
     if memory_budget is not None:
         budget.parse_bytes(memory_budget, "--memory-budget")
         os.environ[budget.MEMORY_ENV] = memory_budget
@@ -99,9 +102,27 @@ def _click_exceptions() -> ModuleType:
 _CLICK = _click_exceptions()
 
 
+#: The environment variables the global options set for one command.
+_SCOPED_ENV = (MEMORY_ENV, TIME_ENV)
+
+
 def main(argv: list[str] | None = None) -> None:
-    """Entry point of the ``geoswim`` script."""
+    """Entry point of the ``geoswim`` script.  ``--memory-budget`` and ``--time-budget`` hold
+    for this call only: the environment is restored when it returns (a program or a test that
+    calls ``main`` several times does not carry one call's budget into the next)."""
     os.environ.setdefault("MPLBACKEND", "Agg")  # the command line draws to files only
+    saved = {k: os.environ.get(k) for k in _SCOPED_ENV}
+    try:
+        _main(argv)
+    finally:
+        for k, v in saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
+
+
+def _main(argv: list[str] | None) -> None:
     try:
         check_option_arity(typer.main.get_command(app), sys.argv[1:] if argv is None else argv)
         rv = app(args=argv, prog_name="geoswim", standalone_mode=False)

@@ -6,6 +6,9 @@ A run's parts may be inline tables, preset or named-gait strings, or paths of ot
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+from contextlib import contextmanager
+from contextvars import ContextVar
 from pathlib import Path
 from typing import Any
 
@@ -31,6 +34,19 @@ from geoswim.kinematic.bodies import get_swimmer
 __all__ = ["load_config", "load_file"]
 
 
+#: The files being read, outermost first: a run's part that names one of them is a cycle.
+_READING: ContextVar[tuple[Path, ...]] = ContextVar("_READING", default=())
+
+
+@contextmanager
+def _reading(path: Path) -> Iterator[None]:
+    token = _READING.set((*_READING.get(), path.resolve()))
+    try:
+        yield
+    finally:
+        _READING.reset(token)
+
+
 def _join(prefix: tuple, key: str) -> str:
     return field_path((*prefix, key))
 
@@ -51,6 +67,17 @@ def _resolve(ref: Any, kind: str, source: str, base: Path, key: str) -> Any:
             if not path.is_file():
                 raise field_error(
                     source, key, ref, f"no such file {path} (paths are relative to the run file)"
+                )
+            chain = _READING.get()
+            if path.resolve() in chain:
+                loop = chain[chain.index(path.resolve()) :]
+                raise field_error(
+                    source,
+                    key,
+                    ref,
+                    "reference cycle: "
+                    + " -> ".join(p.name for p in (*loop, path.resolve()))
+                    + f": a {kind} part must not lead back to a file that refers to it",
                 )
             got_kind, obj = load_file(path)
             if got_kind != kind:
@@ -222,7 +249,8 @@ def load_file(path: str | Path, kind: str | None = None) -> tuple[str, Any]:
         )
     if want is not None and kind != want:
         raise field_error(source, "kind", kind, f"a {want} file is needed here (kind = {want!r})")
-    return kind, _from_mapping(kind, data, source, default_name=path.stem, base=path.parent)
+    with _reading(path):
+        return kind, _from_mapping(kind, data, source, default_name=path.stem, base=path.parent)
 
 
 def load_config(path: str | Path, kind: str | None = None) -> Any:

@@ -12,6 +12,7 @@ from typing import Annotated, Any, Literal, get_args
 
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field
 
+from geoswim.core.messages import Integer, Real
 from geoswim.kinematic.bodies import SWIMMERS, DragName
 
 __all__ = [
@@ -46,15 +47,16 @@ class _Strict(BaseModel):
 
 
 def _listify(v: Any) -> Any:
-    """Accept a scalar where a per-link list is expected (one value for every link)."""
-    return [v] if isinstance(v, int | float) and not isinstance(v, bool) else v
+    """Accept a scalar where a per-link list is expected (one value for every link; a boolean
+    is wrapped too, so that it is refused as the number it stands for)."""
+    return [v] if isinstance(v, int | float) else v
 
 
-Positive = Annotated[float, Field(gt=0)]
-NonNegative = Annotated[float, Field(ge=0)]
-Vec2 = Annotated[list[float], Field(min_length=2, max_length=2)]
-Vec3 = Annotated[list[float], Field(min_length=3, max_length=3)]
-PerLink = Annotated[list[float], BeforeValidator(_listify)]
+Positive = Annotated[Real, Field(gt=0)]
+NonNegative = Annotated[Real, Field(ge=0)]
+Vec2 = Annotated[list[Real], Field(min_length=2, max_length=2)]
+Vec3 = Annotated[list[Real], Field(min_length=3, max_length=3)]
+PerLink = Annotated[list[Real], BeforeValidator(_listify)]
 PerLinkPositive = Annotated[list[Positive], BeforeValidator(_listify)]
 PerLinkNonNegative = Annotated[list[NonNegative], BeforeValidator(_listify)]
 
@@ -67,7 +69,7 @@ class JointSpec(_Strict):
     shape value at which the two links are aligned."""
 
     axis: Vec3 = Field(default_factory=lambda: [0.0, 0.0, 1.0])
-    offset: float = 0.0
+    offset: Real = 0.0
 
 
 class SwimmerSpec(_Strict):
@@ -78,7 +80,7 @@ class SwimmerSpec(_Strict):
     lengths: list[Positive] | None = Field(default=None, min_length=2)
     joints: list[JointSpec] | None = None
     link_axis: Vec3 | None = None
-    reference: int | None = None
+    reference: Integer | None = None
     planar: bool | None = None
     drag: DragName = "rft"
     drag_ratio: Positive = 2.0
@@ -139,15 +141,15 @@ class HarmonicField(_Strict):
     amplitude: Vec2 = Field(default_factory=lambda: [0.0, 0.0])
     frequency: NonNegative = 0.0
     phase: Vec2 = Field(default_factory=lambda: [0.0, 0.0])
-    rotation: float = 0.0
-    rotation_rate: float = 0.0
+    rotation: Real = 0.0
+    rotation_rate: Real = 0.0
 
 
 class TransField(_Strict):
     """``u_trans = B0 (1, sin 2 pi f t)`` (thesis Sec. 4.3.1)."""
 
     type: Literal["trans"]
-    B0: float = 1.0
+    B0: Real = 1.0
     frequency: Positive = 7.6
 
 
@@ -156,16 +158,16 @@ class CircleField(_Strict):
     ``2 pi f / 20``."""
 
     type: Literal["circle"]
-    B0: float = 1.0
+    B0: Real = 1.0
     frequency: Positive = 7.6
-    w_slow: float | None = None
+    w_slow: Real | None = None
 
 
 class RotatedField(_Strict):
     """``R_angle base(t)`` (angle in rad)."""
 
     type: Literal["rotated"]
-    angle: float
+    angle: Real
     base: FieldSpec
 
 
@@ -173,7 +175,7 @@ class SwitchingField(_Strict):
     """Eq. 4.9: ``pieces[k]`` on ``[times[k-1], times[k])``, in global time."""
 
     type: Literal["switching"]
-    times: list[float] = Field(min_length=1)
+    times: list[Real] = Field(min_length=1)
     pieces: list[FieldSpec] = Field(min_length=2)
 
 
@@ -205,12 +207,12 @@ class RunSpec(_Strict):
     swimmer: Any = None
     gait: Any = None
     cycles: Positive = 1.0
-    steps_per_cycle: int = Field(default=100, ge=4)
+    steps_per_cycle: Integer = Field(default=100, ge=4)
     magnetic: Any = None
     field: Any = None
     duration: Positive | None = None
-    samples: int = Field(default=401, ge=2)
-    q0: list[float] | None = None
+    samples: Integer = Field(default=401, ge=2)
+    q0: list[Real] | None = None
     method: Method = "DP8"
     rtol: Positive = 1e-8
     atol: Positive = 1e-10

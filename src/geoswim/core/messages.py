@@ -4,22 +4,51 @@ Every problem reads ``SOURCE: field 'PATH' = VALUE: PROBLEM``; an unknown key ad
 allowed key (``did you mean 'lengths'?``) and the keys allowed at that place, found by walking
 the pydantic schema.  Up to three problems of one file are joined by ``; `` so that a message
 stays on one line.
+
+The schemas' numbers are :data:`Real` and :data:`Integer`: a TOML boolean (``duration =
+true``) or a quoted string (``cycles = "2"``) is refused where a number is expected, instead
+of pydantic's lax reading of ``true`` as ``1``.
 """
 
 from __future__ import annotations
 
 import typing
-from typing import Any
+from typing import Annotated, Any
 
-from pydantic import BaseModel, TypeAdapter, ValidationError
+from pydantic import BaseModel, BeforeValidator, TypeAdapter, ValidationError
 
 from geoswim.core.errors import GeoswimError
 from geoswim.core.validate import suggest
 
-__all__ = ["describe", "field_error", "field_path", "short", "validate"]
+__all__ = [
+    "Integer",
+    "Real",
+    "describe",
+    "field_error",
+    "field_path",
+    "short",
+    "validate",
+]
 
 #: Most problems of one file reported in one message.
 MAX_PROBLEMS = 3
+
+
+def _number_only(value: Any) -> Any:
+    """Refuse booleans and strings where a schema expects a number (pydantic would read
+    ``true`` as 1 and ``"2"`` as 2)."""
+    if isinstance(value, bool):
+        raise ValueError(f"must be a number, not the boolean {str(value).lower()}")
+    if isinstance(value, str | bytes):
+        raise ValueError("must be a number, not a string (remove the quotes)")
+    return value
+
+
+#: A real number in a configuration schema (an integer is accepted; booleans and strings not).
+Real = Annotated[float, BeforeValidator(_number_only)]
+#: An integer in a configuration schema (a whole float such as ``100.0`` is accepted; booleans
+#: and strings not).
+Integer = Annotated[int, BeforeValidator(_number_only)]
 
 
 def short(value: Any, limit: int = 80) -> str:

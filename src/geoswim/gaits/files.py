@@ -50,7 +50,7 @@ from pydantic import BaseModel, ConfigDict, Field, field_validator
 
 from geoswim.core.errors import GeoswimError
 from geoswim.core.files import write_text_atomic
-from geoswim.core.messages import field_path, validate
+from geoswim.core.messages import Real, field_path, validate
 from geoswim.core.tomlio import read_toml
 from geoswim.core.validate import suggest
 from geoswim.gaits.base import Gait
@@ -82,44 +82,44 @@ class _Strict(BaseModel):
 
 
 class _AlphaSpec(_Strict):
-    offset: float
-    cos: list[float] = Field(default_factory=list)
-    sin: list[float] = Field(default_factory=list)
+    offset: Real
+    cos: list[Real] = Field(default_factory=list)
+    sin: list[Real] = Field(default_factory=list)
 
 
 class GaitSpec(_Strict):
     """Schema of a Fourier gait file (``type = "fourier"`` or no ``type``)."""
 
-    period: float = Field(gt=0)
+    period: Real = Field(gt=0)
     alpha: list[_AlphaSpec] = Field(min_length=1)
 
 
 class _PolygonSpec(_Strict):
-    period: float = Field(1.0, gt=0)
-    corners: list[list[float]] = Field(min_length=2)
+    period: Real = Field(1.0, gt=0)
+    corners: list[list[Real]] = Field(min_length=2)
     timing: Literal["length", "uniform"] = "length"
 
 
 class _SplineSpec(_Strict):
-    period: float = Field(1.0, gt=0)
-    points: list[list[float]] = Field(min_length=3)
-    times: list[float] | None = None
+    period: Real = Field(1.0, gt=0)
+    points: list[list[Real]] = Field(min_length=3)
+    times: list[Real] | None = None
     timing: Literal["length", "uniform"] = "uniform"
 
 
 class _SampledSpec(_Strict):
-    period: float | None = Field(None, gt=0)
+    period: Real | None = Field(None, gt=0)
     file: str | None = None
-    values: list[list[float]] | None = None
-    times: list[float] | None = None
+    values: list[list[Real]] | None = None
+    times: list[Real] | None = None
     interpolation: Literal["cubic", "linear"] = "cubic"
 
 
 class _RetimedSpec(_Strict):
-    knots: list[float] = Field(min_length=2)
-    phase: list[float] = Field(min_length=2)
-    rate_start: list[float] = Field(min_length=1)
-    rate_end: list[float] = Field(min_length=1)
+    knots: list[Real] = Field(min_length=2)
+    phase: list[Real] = Field(min_length=2)
+    rate_start: list[Real] = Field(min_length=1)
+    rate_end: list[Real] = Field(min_length=1)
     base: dict[str, Any]
 
 

@@ -38,7 +38,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from geoswim.core.errors import GeoswimError
-from geoswim.core.messages import short, validate
+from geoswim.core.messages import Integer, Real, short, validate
 from geoswim.core.tomlio import read_toml
 from geoswim.core.validate import suggest
 from geoswim.sweep.models import MODELS
@@ -95,10 +95,10 @@ class Axis(BaseModel):
         _no_booleans(data, "")
         return data
 
-    values: list[float] | None = None
-    start: float | None = None
-    stop: float | None = None
-    num: int | None = None
+    values: list[Real] | None = None
+    start: Real | None = None
+    stop: Real | None = None
+    num: Integer | None = None
     scale: Literal["linear", "log"] = "linear"
 
     @model_validator(mode="after")
@@ -145,7 +145,7 @@ class SweepSpec(BaseModel):
     model: str
     axes: dict[str, Axis] = Field(min_length=1)
     fixed: dict[str, float | int | str] = Field(default_factory=dict)
-    chunk_size: int = Field(default=1000, gt=0)
+    chunk_size: Integer = Field(default=1000, gt=0)
 
     @model_validator(mode="before")
     @classmethod
