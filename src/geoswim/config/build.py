@@ -7,6 +7,7 @@ thesis drag matrices' frame) live here and raise ``FILE: field 'PATH' = VALUE: P
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -25,7 +26,7 @@ from geoswim.config.schema import (
     TransField,
 )
 from geoswim.core.errors import GeoswimError
-from geoswim.core.hydro import RFTDrag, thesis_planar_K, thesis_spatial_K
+from geoswim.core.hydro import DragModel, RFTDrag, thesis_planar_K, thesis_spatial_K
 from geoswim.core.messages import field_error, field_path
 from geoswim.gaits import FourierGait
 from geoswim.kinematic.bodies import Joint, LinkChain, get_swimmer
@@ -35,6 +36,16 @@ __all__ = ["RunConfig", "build_field", "build_magnetic", "build_swimmer"]
 
 def _join(prefix: tuple, key: str) -> str:
     return field_path((*prefix, key))
+
+
+def _vec2(v: Sequence[float]) -> tuple[float, float]:
+    """A validated 2-vector (the schema fixed its length) as a tuple."""
+    return (v[0], v[1])
+
+
+def _vec3(v: Sequence[float]) -> tuple[float, float, float]:
+    """A validated 3-vector (the schema fixed its length) as a tuple."""
+    return (v[0], v[1], v[2])
 
 
 _CUSTOM_KEYS = ("lengths", "joints", "link_axis", "reference", "planar")
@@ -128,6 +139,7 @@ def build_swimmer(spec: SwimmerSpec, source: str, prefix: tuple, default_name: s
             spec.reference,
             f"must be a link index 0..{n - 1} (default: the middle link {n // 2})",
         )
+    drag: DragModel
     if spec.drag == "rft":
         drag = RFTDrag.from_ratio(spec.drag_ratio)
     else:
@@ -151,8 +163,8 @@ def build_swimmer(spec: SwimmerSpec, source: str, prefix: tuple, default_name: s
     try:
         return LinkChain(
             lengths=tuple(spec.lengths),
-            joints=tuple(Joint(tuple(j.axis), j.offset) for j in joints),
-            link_axis=tuple(link_axis),
+            joints=tuple(Joint(_vec3(j.axis), j.offset) for j in joints),
+            link_axis=_vec3(link_axis),
             reference=spec.reference,
             drag=drag,
             planar=planar,
@@ -231,10 +243,10 @@ def build_field(spec: Any, source: str, prefix: tuple) -> Any:
         return F.sinusoid(spec.amplitude, spec.frequency, spec.phase, spec.offset)
     if isinstance(spec, HarmonicField):
         return F.Harmonic(
-            spec.offset,
-            spec.amplitude,
+            _vec2(spec.offset),
+            _vec2(spec.amplitude),
             spec.frequency,
-            spec.phase,
+            _vec2(spec.phase),
             spec.rotation,
             spec.rotation_rate,
         )

@@ -27,6 +27,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -148,7 +149,7 @@ class Model:
 
     def values(self, points: dict[str, Array], fixed: dict) -> dict:
         """All parameters for a batch: swept arrays, fixed values, then defaults."""
-        out = {n: p.default for n, p in self.params.items()}
+        out: dict[str, Any] = {n: p.default for n, p in self.params.items()}
         out.update(fixed)
         out.update(points)
         return out

@@ -47,6 +47,7 @@ from collections.abc import Callable, Iterator
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from multiprocessing import get_context
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import xarray as xr
@@ -212,7 +213,7 @@ def _write_skeleton(layout: _Layout, dest: Path) -> None:
     }
     data, encoding = {}, {}
     for name, (units, long_name) in model.outputs.items():
-        attrs = {"units": units, "long_name": long_name}
+        attrs: dict[str, Any] = {"units": units, "long_name": long_name}
         if layout.dtypes[name].kind == "i":  # -1 = not computed (the store's fill value)
             arr = da.full(layout.shape, NOT_COMPUTED, chunks=layout.bshape, dtype="int8")
             encoding[name] = {"fill_value": NOT_COMPUTED}
@@ -240,14 +241,14 @@ def _write_skeleton(layout: _Layout, dest: Path) -> None:
     )
     encoding[_CHECKSUM] = {"fill_value": 0}
     fixed = spec.normalised()["fixed"]
-    attrs = {
+    store_attrs: dict[str, Any] = {
         _SPEC_ATTR: spec.canonical(),
         _HASH_ATTR: layout.fingerprint,
         "model": spec.model,
         "fixed_parameters": json.dumps(fixed, sort_keys=True),
         "block_shape": list(layout.bshape),
     }
-    xr.Dataset(data, coords=coords, attrs=attrs).to_zarr(
+    xr.Dataset(data, coords=coords, attrs=store_attrs).to_zarr(
         dest, mode="w-", compute=False, consolidated=False, encoding=encoding
     )
 
@@ -787,11 +788,12 @@ def open_sweep(out: str | Path) -> xr.Dataset:
             fill = layout.fill(name)
             if name in ins.unreadable:  # some chunk cannot be decoded: load the rest only
                 vals = np.full(layout.shape, fill, dtype=layout.dtypes[name])
-                reader = None
+                reader: _BlockReader | None = None
                 with contextlib.suppress(_Unreadable):
                     reader = _BlockReader(out, name, layout)
-                for k in np.flatnonzero(ins.verified).tolist() if reader else []:
-                    vals[block_slices(layout.shape, layout.bshape, k)] = reader.block(k)
+                if reader is not None:
+                    for k in np.flatnonzero(ins.verified).tolist():
+                        vals[block_slices(layout.shape, layout.bshape, k)] = reader.block(k)
                 ds[name] = (dims, vals, ds[name].attrs)
             else:
                 ds[name] = (

@@ -112,30 +112,38 @@ class Axis(BaseModel):
             if not all(math.isfinite(v) for v in self.values):
                 raise ValueError("values must be finite")
             return self
-        if any(v is None for v in ranged):
+        if self.start is None or self.stop is None or self.num is None:
             raise ValueError("give 'values', or all of 'start', 'stop' and 'num'")
-        if self.num < 1:
-            raise ValueError(f"empty range: num = {self.num}; give num >= 1")
-        if not (math.isfinite(self.start) and math.isfinite(self.stop)):
+        start, stop, num = self.start, self.stop, self.num
+        if num < 1:
+            raise ValueError(f"empty range: num = {num}; give num >= 1")
+        if not (math.isfinite(start) and math.isfinite(stop)):
             raise ValueError("start and stop must be finite")
-        if self.num > 1 and self.start == self.stop:
+        if num > 1 and start == stop:
             raise ValueError("empty range: start == stop with num > 1")
-        if self.scale == "log" and (self.start <= 0 or self.stop <= 0):
+        if self.scale == "log" and (start <= 0 or stop <= 0):
             raise ValueError("a log axis needs positive start and stop")
         return self
+
+    def _range(self) -> tuple[float, float, int]:
+        """``(start, stop, num)`` of a ranged axis (validated: all given)."""
+        if self.start is None or self.stop is None or self.num is None:  # built unvalidated
+            raise GeoswimError("a sweep axis needs 'values', or 'start', 'stop' and 'num'")
+        return self.start, self.stop, self.num
 
     @property
     def size(self) -> int:
         """Number of values (without building the grid)."""
-        return len(self.values) if self.values is not None else int(self.num)
+        return len(self.values) if self.values is not None else self._range()[2]
 
     def grid(self) -> np.ndarray:
         """The axis's values as a float array."""
         if self.values is not None:
             return np.asarray(self.values, dtype=float)
+        start, stop, num = self._range()
         if self.scale == "log":
-            return np.geomspace(self.start, self.stop, self.num)
-        return np.linspace(self.start, self.stop, self.num)
+            return np.geomspace(start, stop, num)
+        return np.linspace(start, stop, num)
 
 
 class SweepSpec(BaseModel):
