@@ -169,6 +169,23 @@ def test_every_gait_round_trips_through_toml_exactly(tmp_path):
         assert gait_to_toml(back).split("\n", 1)[1] == gait_to_toml(g).split("\n", 1)[1]
 
 
+def test_with_period_is_a_pure_time_scaling_for_every_type(tmp_path):
+    """alpha_{T'}(t) = alpha(t T / T') and alpha_dot_{T'} = (T / T') alpha_dot(t T / T'): the
+    same loop, traversed faster or slower, for every gait kind (the lab commands re-time any
+    gait to the robot's period)."""
+    t = np.linspace(-1, 4, 203) + 0.01234  # off the corners, where alpha_dot jumps
+    for g in _gaits(tmp_path):
+        for new in (0.37, 5.0):
+            s = new / g.period
+            h = g.with_period(new)
+            assert type(h) is type(g) and h.period == pytest.approx(new, rel=1e-15)
+            np.testing.assert_allclose(h.alpha(t * s), g.alpha(t), atol=1e-12)
+            np.testing.assert_allclose(h.alpha_dot(t * s), g.alpha_dot(t) / s, atol=1e-10)
+            np.testing.assert_allclose(np.sort(h.breaks), np.sort(g.breaks) * s, atol=1e-12)
+    with pytest.raises(GeoswimError, match="period must be positive"):
+        _gaits(tmp_path)[-1].with_period(0.0)
+
+
 def test_old_fourier_files_still_load(tmp_path):
     f = tmp_path / "old.toml"
     f.write_text("period = 2.0\n[[alpha]]\noffset = 0.1\nsin = [0.3]\n")

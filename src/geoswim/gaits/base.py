@@ -69,6 +69,10 @@ class Gait(Protocol):
         every break is among them."""
         ...
 
+    def with_period(self, period: float) -> Gait:
+        """The same loop traversed in ``period`` seconds: ``alpha_T'(t) = alpha(t T / T')``."""
+        ...
+
 
 def check_gait(gait: object) -> Gait:
     """``gait`` if it implements :class:`Gait`, else a one-line error."""
@@ -76,7 +80,7 @@ def check_gait(gait: object) -> Gait:
         raise GeoswimError(
             f"{type(gait).__name__} is not a gait: expected a FourierGait, PolygonGait, "
             "SplineGait, SampledGait or another object with alpha, alpha_dot, period, n, "
-            "breaks, resolution and sample"
+            "breaks, resolution, sample and with_period"
         )
     return gait
 

@@ -19,6 +19,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from geoswim.core.errors import GeoswimError
+from geoswim.core.validate import positive
 from geoswim.gaits.base import Gait, check_gait, sample_times
 
 __all__ = ["RetimedGait"]
@@ -115,3 +116,16 @@ class RetimedGait:
 
     def sample(self, n: int = 200) -> Array:
         return self.alpha(sample_times(self.period, self.breaks, n))
+
+    def with_period(self, period: float) -> RetimedGait:
+        """The same loop and speed profile in ``period`` seconds: with ``s = period / T``,
+        ``u_s(t) = u(t / s)``, so the knots scale by ``s`` and the rates by ``1 / s``."""
+        s = positive("period", period) / self.period
+        return RetimedGait(
+            self.base,
+            self.knots * s,
+            self.phase,
+            self.rate_start / s,
+            self.rate_end / s,
+            self.name,
+        )
