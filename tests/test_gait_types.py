@@ -178,7 +178,8 @@ def test_with_period_is_a_pure_time_scaling_for_every_type(tmp_path):
         for new in (0.37, 5.0):
             s = new / g.period
             h = g.with_period(new)
-            assert type(h) is type(g) and h.period == pytest.approx(new, rel=1e-15)
+            assert type(h) is type(g)
+            assert h.period == pytest.approx(new, rel=1e-15)
             np.testing.assert_allclose(h.alpha(t * s), g.alpha(t), atol=1e-12)
             np.testing.assert_allclose(h.alpha_dot(t * s), g.alpha_dot(t) / s, atol=1e-10)
             np.testing.assert_allclose(np.sort(h.breaks), np.sort(g.breaks) * s, atol=1e-12)
