@@ -132,6 +132,11 @@ def test_sampled_gait_from_csv(tmp_path):
         assert np.any(np.all(lin.sample(40) == v, axis=1))
     g2 = load_gait(f)
     np.testing.assert_allclose(g2.alpha(t), vals, atol=1e-13)
+    open_loop = tmp_path / "open.csv"  # times, no closing row: how long is the last sample?
+    open_loop.write_text(f"t,alpha_1,alpha_2\n{rows}\n")
+    with pytest.raises(GeoswimError, match="needs its period"):
+        SampledGait.from_csv(open_loop)
+    assert SampledGait.from_csv(open_loop, period=2.0).period == 2.0
     bad = tmp_path / "bad.csv"
     bad.write_text("1,2\n3,x\n")
     with pytest.raises(GeoswimError, match="line 2"):
@@ -255,6 +260,28 @@ def test_constant_speed_minimises_energy_and_keeps_the_motion():
         d0 = evaluate_gait(ch, g, steps_per_cycle=800).displacement_per_cycle
         d1 = evaluate_gait(ch, r, steps_per_cycle=800).displacement_per_cycle
         np.testing.assert_allclose(d1, d0, atol=1e-7)
+
+
+def test_retiming_maps_never_run_backwards():
+    """The smallest rate of each Hermite piece, in closed form, equals the dense minimum of
+    u'(t); a map that would run backwards is refused; constant_speed of a gait that nearly
+    stalls refines its knots until the map is monotone."""
+    from geoswim.gaits.retime import hermite_min_rate
+
+    h, du = np.array([0.1, 0.1, 0.2]), np.array([0.1, 0.05, 0.3])
+    r0, r1 = np.array([1.0, 4.0, 0.2]), np.array([1.0, 6.0, 3.0])
+    x = np.linspace(0, 1, 200001)[:, None]
+    m0, m1 = r0 * h, r1 * h
+    dense = ((6 * x**2 - 6 * x) * -du + (3 * x**2 - 4 * x + 1) * m0 + (3 * x**2 - 2 * x) * m1) / h
+    np.testing.assert_allclose(hermite_min_rate(h, du, r0, r1), dense.min(axis=0), atol=1e-8)
+    base = circle((0.0, 0.0), 0.5, period=1.0)
+    with pytest.raises(GeoswimError, match="runs backwards"):
+        RetimedGait(base, np.array([0.0, 0.5, 1.0]), np.array([0.0, 0.5, 1.0]), [9.0, 1], [1, 1])
+    stall = FourierGait([0.0, 0.3], [[0.0, 0.0], [-0.5, 0.0]], [[1.0, -0.5], [1e-3, 0.0]], 1.0)
+    r = constant_speed(purcell(1 / 3), stall)
+    t = np.linspace(0, 1, 20001)
+    u, _ = r._map(t)
+    assert np.all(np.diff(u) > 0)
 
 
 def test_square_stroke_simulation_is_fourth_order():

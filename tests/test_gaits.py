@@ -96,3 +96,22 @@ def test_kind_tag_is_accepted(tmp_path):
     f = tmp_path / "k.toml"
     f.write_text('kind = "gait"\nperiod = 1.0\n[[alpha]]\noffset = 0.5\nsin = [0.1]\n')
     np.testing.assert_allclose(load_config(f, kind="gait").alpha(0.25), [0.6])
+
+
+def test_sampled_loop_interpolates_and_refuses_unresolved_harmonics():
+    """An odd number M of samples is interpolated exactly by (M - 1) / 2 harmonics; a band
+    limited loop is recovered from any M that resolves it; more harmonics than M resolves are
+    refused (an even M's Nyquist term would be doubled)."""
+    from geoswim.gaits.integrals import sampled_loop
+
+    rng = np.random.default_rng(3)
+    pts = rng.normal(size=(9, 2))
+    g = sampled_loop(pts, period=2.0)
+    np.testing.assert_allclose(g.alpha(2.0 * np.arange(9) / 9), pts, atol=1e-13)
+    ref = FourierGait([0.1, -0.2], [[0.3, 0.1], [0.0, 0.2]], [[0.0, -0.1], [0.4, 0.05]], 1.0)
+    for M in (6, 10):
+        back = sampled_loop(ref.alpha(np.arange(M) / M), order=2)
+        t = np.linspace(0, 1, 37)
+        np.testing.assert_allclose(back.alpha(t), ref.alpha(t), atol=1e-13)
+    with pytest.raises(GeoswimError, match="at most 2"):
+        sampled_loop(ref.alpha(np.arange(6) / 6), order=3)

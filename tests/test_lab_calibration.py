@@ -48,6 +48,22 @@ def test_noise_free_fit_is_exact_and_matches_biot_savart():
     np.testing.assert_allclose(cal.field(cal.currents_for(target))[:, 2], 0.0, atol=1e-15)
 
 
+def test_two_pairs_with_a_three_axis_sensor_make_the_planar_field_exactly():
+    """Two pairs cannot cancel a vertical background: the in-plane field is then made exactly
+    (least squares over B_z as well would miss it by the z row's pull, 2 % here)."""
+    from geoswim.lab.calibration import CoilCalibration
+
+    K = np.array([[1.8e-3, 4.0e-5], [-3.0e-5, 1.5e-3], [3e-4, 2e-4]])  # sensor tilted ~10 deg
+    b = np.array([2e-5, -4e-5, -4.5e-5])
+    nan = np.full_like(K, np.nan)
+    cal = CoilCalibration(K, b, nan, np.full(3, np.nan), 0.0, 0)
+    target = np.array([[3e-3, 0.0], [0.0, 2e-3], [-1e-3, 1.5e-3]])
+    np.testing.assert_allclose(cal.field(cal.currents_for(target))[:, :2], target, atol=1e-15)
+    full = (np.c_[target, np.zeros(3)] - b) @ np.linalg.pinv(K).T  # the B_z = 0 compromise
+    miss = np.abs(cal.field(full)[:, :2] - target).max(axis=1) / np.abs(target).max(axis=1)
+    assert miss.max() > 0.02
+
+
 def test_standard_errors_cover_the_truth_95_percent():
     """Over 200 seeds the true gain and offset entries fall inside est +- 1.96 std about
     95 % of the time (binomial 3-sigma band for 1200 entries: 0.931-0.969)."""

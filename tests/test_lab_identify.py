@@ -54,6 +54,32 @@ def test_noise_free_track_gives_the_parameters_exactly():
     assert res.rms_residual < 1e-9
 
 
+@pytest.mark.parametrize("c_roll", [None, 0.004])
+def test_model_at_its_own_values_is_the_swimmer(c_roll):
+    """predict(values()) simulates the chain it was given, also for unequal links, whose
+    slender-law roll drag c_r = 0.015 c_t L_i^2 differs link by link (a fitted "roll" scales
+    every link's own law), and for one c_r fixed for all links."""
+    import dataclasses
+
+    from geoswim.core.hydro import RFTDrag
+    from geoswim.gaits import FourierGait
+    from geoswim.kinematic.bodies import spatial_chain
+    from geoswim.kinematic.simulate import simulate_gait
+
+    chain = spatial_chain(4, [1.0, 0.5, 1.5, 0.8], reference=1)
+    chain = dataclasses.replace(chain, drag=RFTDrag(c_t=1.0, c_n=1.9, c_roll=c_roll))
+    gait = FourierGait(np.zeros(3), [[0.6], [0.0], [0.5]], [[0.0], [0.6], [0.3]], 1.0)
+    m = KinematicModel(chain, gait, steps_per_cycle=60)
+    t = np.linspace(0.0, 3.0, 61)
+    own = simulate_gait(chain, gait, cycles=3, steps_per_cycle=60)
+    np.testing.assert_allclose(m.predict(m.values(), t)[::20], own.positions[::60], atol=1e-12)
+    assert m.values()["drag_ratio"] == pytest.approx(1.9, rel=1e-15)
+    # the fit moves every link's roll drag by the same factor
+    doubled = m._drag({**m.values(), "roll": 2 * m.values()["roll"]})
+    for L in chain.lengths:
+        assert doubled.roll(L) == pytest.approx(2 * chain.drag.roll(L), rel=1e-14)
+
+
 def test_robot_track_file_recovers_drag_roll_and_lag(capsys):
     argv = ["lab", "identify", str(DATA / "track_robot.csv"), "--model", str(ROBOT)]
     with pytest.raises(SystemExit) as ex:

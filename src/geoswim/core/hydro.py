@@ -104,19 +104,31 @@ class RFTDrag:
     c_n:
         Normal (lateral) drag coefficient; ``None`` means ``2 c_t`` (slender rod).
     c_roll:
-        Rotational drag about the link's own axis per unit length [N s]; ``None`` means
-        ``slender_roll_ratio() * c_t * L^2`` for the link it is applied to.
+        Rotational drag about the link's own axis per unit length [N s], the same for every
+        link; ``None`` means ``roll_ratio * c_t * L^2`` for the link of length ``L`` it is
+        applied to.
+    roll_ratio:
+        ``c_r / (c_t L^2)`` when ``c_roll`` is not given; ``None`` means
+        :func:`slender_roll_ratio` (0.015, links of aspect ratio 20).
     """
 
     c_t: float = 1.0
     c_n: float | None = None
     c_roll: float | None = None
+    roll_ratio: float | None = None
     _cn: float = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
-        for name, val in (("c_t", self.c_t), ("c_n", self.c_n), ("c_roll", self.c_roll)):
+        for name, val in (
+            ("c_t", self.c_t),
+            ("c_n", self.c_n),
+            ("c_roll", self.c_roll),
+            ("roll_ratio", self.roll_ratio),
+        ):
             if val is not None:
                 positive(f"drag coefficient {name}", val)
+        if self.c_roll is not None and self.roll_ratio is not None:
+            raise GeoswimError("give c_roll (one value for every link) or roll_ratio, not both")
         object.__setattr__(self, "_cn", 2.0 * self.c_t if self.c_n is None else float(self.c_n))
 
     @classmethod
@@ -139,7 +151,8 @@ class RFTDrag:
         """``c_r`` for a link of this length."""
         if self.c_roll is not None:
             return float(self.c_roll)
-        return slender_roll_ratio() * self.c_t * length**2
+        ratio = slender_roll_ratio() if self.roll_ratio is None else self.roll_ratio
+        return ratio * self.c_t * length**2
 
     def resistance(
         self,

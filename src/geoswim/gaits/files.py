@@ -35,7 +35,8 @@ radians::
     [base]              # the base gait, any type
     ...
 
-A ``.csv`` path given to :func:`load_gait` is read as a sampled gait of period 1 s.
+A ``.csv`` path given to :func:`load_gait` is read as a sampled gait
+(:func:`geoswim.gaits.spline.read_gait_csv`: the period from a timed, closed file, else 1 s).
 """
 
 from __future__ import annotations

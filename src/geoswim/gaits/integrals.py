@@ -28,6 +28,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from geoswim.core.errors import GeoswimError
+from geoswim.core.validate import finite_array, integer
 from geoswim.gaits.base import Gait, period_quadrature
 from geoswim.gaits.fourier import FourierGait
 
@@ -99,10 +100,18 @@ def area_integral(
 def sampled_loop(points: ArrayLike, period: float = 1.0, order: int | None = None) -> FourierGait:
     """The trigonometric interpolant of a closed loop sampled at ``M`` equal time steps
     (``points (M, 2)``, endpoint not repeated), as a gait of ``order`` harmonics (default:
-    all that ``M`` samples resolve)."""
-    th = np.asarray(points, dtype=float)
+    all that ``M`` samples resolve, ``(M - 1) // 2``: an even ``M``'s Nyquist term has no
+    phase and is left out)."""
+    th = finite_array("points", points, shape=(None, None))
     M = th.shape[0]
-    K = (M - 1) // 2 if order is None else order
+    top = (M - 1) // 2
+    if top < 1:
+        raise GeoswimError(f"a sampled loop needs at least 3 points, got {M}")
+    K = top if order is None else integer("order", order, minimum=1)
+    if top < K:
+        raise GeoswimError(
+            f"order {K} is more harmonics than {M} samples resolve: at most {top} (or more samples)"
+        )
     Z = np.fft.rfft(th, axis=0) / M
     return FourierGait(
         Z[0].real, (2 * Z[1 : K + 1].real).T, (-2 * Z[1 : K + 1].imag).T, period, "sampled loop"

@@ -6,9 +6,11 @@ A re-timed gait runs a base gait through a monotone phase map ``u(t)``,
 
 with ``u(0) = 0`` and ``u(T) = T_base``.  The map is a piecewise cubic Hermite interpolant
 through knots ``(t_j, u_j)`` with the rates ``u'`` given at both ends of every interval, so
-it can follow a base gait's corners (a rate that jumps at a knot).  Knots whose ``u_j`` is a
-break of the base gait are the re-timed gait's breaks.  The metric module builds the map that
-makes the metric speed constant (:func:`geoswim.kinematic.metric.constant_speed`).
+it can follow a base gait's corners (a rate that jumps at a knot); a map that would run
+backwards inside an interval (end rates much larger than the phase step) is refused.  Knots
+whose ``u_j`` is a break of the base gait are the re-timed gait's breaks.  The metric module
+builds the map that makes the metric speed constant
+(:func:`geoswim.kinematic.metric.constant_speed`).
 """
 
 from __future__ import annotations
@@ -22,9 +24,24 @@ from geoswim.core.errors import GeoswimError
 from geoswim.core.validate import positive
 from geoswim.gaits.base import Gait, check_gait, sample_times
 
-__all__ = ["RetimedGait"]
+__all__ = ["RetimedGait", "hermite_min_rate"]
 
 Array = NDArray[np.float64]
+
+
+def hermite_min_rate(h: Array, du: Array, r0: Array, r1: Array) -> Array:
+    """The smallest ``u'(t)`` of each cubic Hermite piece (width ``h``, rise ``du``, end rates
+    ``r0``, ``r1``): ``h u'(x) = (3 m0 + 3 m1 - 6 du) x^2 + (6 du - 4 m0 - 2 m1) x + m0`` with
+    ``m = r h`` and ``x`` in ``[0, 1]``, a quadratic whose minimum is at an end or its
+    vertex.  A positive minimum is what a monotone (never backwards) map needs."""
+    m0, m1 = r0 * h, r1 * h
+    a, b = 3 * m0 + 3 * m1 - 6 * du, 6 * du - 4 * m0 - 2 * m1
+    lowest = np.minimum(m0, m1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        x = -b / (2 * a)
+        inside = (a > 0) & (x > 0) & (x < 1)
+        vertex = np.where(inside, m0 - b**2 / (4 * a), np.inf)
+    return np.minimum(lowest, vertex) / h
 
 
 @dataclass(frozen=True)
@@ -62,6 +79,12 @@ class RetimedGait:
             )
         if np.any(d0 <= 0) or np.any(d1 <= 0):
             raise GeoswimError("re-timing rates must be positive (the loop never stops)")
+        k = np.flatnonzero(hermite_min_rate(np.diff(t), np.diff(u), d0, d1) <= 0)
+        if k.size:
+            raise GeoswimError(
+                f"the re-timing map runs backwards between knots {k[0]} and {k[0] + 1}: its "
+                "end rates are too large for the phase step (add knots there)"
+            )
         for name, v in (("knots", t), ("phase", u), ("rate_start", d0), ("rate_end", d1)):
             object.__setattr__(self, name, v)
 

@@ -328,11 +328,11 @@ def read_gait_csv(path: str | Path, *, period: float | None = None) -> tuple[Arr
     """``(times, values, period)`` from a CSV file of gait samples.
 
     One row per sample.  With a header whose first column is ``t`` (or ``time``), that column
-    holds the times [s] (strictly increasing, spanning less than a period) and ``period``
-    must be given (or defaults to 1 s when all times fit in it); otherwise every column is a
-    shape variable and the rows are spread evenly over ``period`` (default 1 s).  A last row
-    equal to the first (an explicitly closed loop) is dropped.  Lines starting with ``#`` are
-    comments."""
+    holds the times [s] (strictly increasing, spanning less than a period); a last row equal
+    to the first closes the loop and its time is the end of the period, otherwise ``period``
+    must be given (no guess at how long the last sample lasts).  Without times every column is
+    a shape variable and the rows are spread evenly over ``period`` (default 1 s), a last row
+    equal to the first being dropped.  Lines starting with ``#`` are comments."""
     path = Path(path)
     text = read_text(path, "gait CSV file")
     rows = [r for r in csv.reader(io.StringIO(text)) if r and not r[0].lstrip().startswith("#")]
@@ -368,6 +368,11 @@ def read_gait_csv(path: str | Path, *, period: float | None = None) -> tuple[Arr
             if period is None:
                 per = float(t[-1] - t[0])
             t, values = t[:-1], values[:-1]
+        elif period is None:
+            raise GeoswimError(
+                f"{path}: a timed gait CSV needs its period: end it with a row equal to the "
+                "first (at the time the loop closes) or give the period"
+            )
     else:
         values = arr
         if np.array_equal(values[0], values[-1]) and len(values) > 2:

@@ -43,7 +43,7 @@ from geoswim.core.hydro import planar_indices
 from geoswim.core.units import LengthUnit, length_scale, unit_suffix
 from geoswim.core.validate import integer
 from geoswim.gaits.base import Gait, check_gait, period_quadrature, sample_times
-from geoswim.gaits.retime import RetimedGait
+from geoswim.gaits.retime import RetimedGait, hermite_min_rate
 from geoswim.kinematic.bodies import LinkChain
 from geoswim.kinematic.connection import chain_terms, row_labels
 
@@ -157,33 +157,39 @@ def constant_speed(
     reaches them (``s(u)`` the metric arc length, Gauss-Legendre on each interval); the rates
     at both ends of each interval are ``du/dt = (s / T) / v(u)``, ``v`` the base gait's metric
     speed (one-sided at breaks), and :class:`~geoswim.gaits.RetimedGait` interpolates the map
-    by cubic Hermite pieces, so the speed is constant to O(h^3)."""
+    by cubic Hermite pieces, so the speed is constant to O(h^3) in the knot spacing ``h``
+    (the constant grows where the base gait nearly stalls: add knots there).  Where a piece
+    would not be monotone, the knots are doubled (up to three times)."""
     gait = check_gait(gait)
     J = 4 * gait.resolution if knots is None else integer("knots", knots, minimum=4)
     T = gait.period if period is None else float(period)
     if not (math.isfinite(T) and T > 0):
         raise GeoswimError(f"period must be positive, got {period}")
     Tb = gait.period
-    u = sample_times(Tb, gait.breaks, int(J) + 1)
-    lo, du = u[:-1], np.diff(u)
 
     def speed(x: Array) -> Array:
         return np.sqrt(np.maximum(power(chain, gait.alpha(x), gait.alpha_dot(x)), 0.0))
 
     xg, wg = np.polynomial.legendre.leggauss(8)
-    nodes = lo[:, None] + du[:, None] * (xg + 1) / 2
-    pieces = np.sum(speed(nodes) * wg, axis=1) * du / 2
-    S = float(pieces.sum())
-    v_start = speed(lo)
-    v_end = speed(u[1:] - 1e-9 * du)  # left limits at breaks
-    if S <= 0 or min(v_start.min(), v_end.min()) <= 1e-12 * S / Tb:
-        raise GeoswimError(
-            f"gait {gait.name!r} stands still somewhere in its cycle: it cannot be re-timed "
-            "to constant metric speed"
-        )
-    t = T * np.concatenate([[0.0], np.cumsum(pieces)]) / S
-    t[-1] = T
-    return RetimedGait(gait, t, u, S / T / v_start, S / T / v_end, f"{gait.name}-constant-speed")
+    for attempt in range(4):
+        u = sample_times(Tb, gait.breaks, int(J) * 2**attempt + 1)
+        lo, du = u[:-1], np.diff(u)
+        nodes = lo[:, None] + du[:, None] * (xg + 1) / 2
+        pieces = np.sum(speed(nodes) * wg, axis=1) * du / 2
+        S = float(pieces.sum())
+        v_start = speed(lo)
+        v_end = speed(u[1:] - 1e-9 * du)  # left limits at breaks
+        if S <= 0 or min(v_start.min(), v_end.min()) <= 1e-12 * S / Tb:
+            raise GeoswimError(
+                f"gait {gait.name!r} stands still somewhere in its cycle: it cannot be re-timed "
+                "to constant metric speed"
+            )
+        t = T * np.concatenate([[0.0], np.cumsum(pieces)]) / S
+        t[-1] = T
+        rates = S / T / v_start, S / T / v_end
+        if attempt == 3 or np.all(hermite_min_rate(np.diff(t), du, *rates) > 0):
+            break
+    return RetimedGait(gait, t, u, *rates, f"{gait.name}-constant-speed")
 
 
 @dataclass

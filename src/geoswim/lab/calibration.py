@@ -88,15 +88,25 @@ class CoilCalibration:
         return np.asarray(currents, dtype=float) @ self.gain.T + self.offset
 
     def currents_for(self, field: ArrayLike) -> Array:
-        """``I = K^+ (B - b)`` [A] for wanted fields ``(..., 2)`` or ``(..., d)`` [T]; planar
-        fields get ``B_z = 0`` when the calibration has three components."""
+        """``I = K^+ (B - b)`` [A] for wanted fields ``(..., 2)`` or ``(..., d)`` [T].
+
+        A planar field asked of a three-component calibration gets ``B_z = 0`` where the
+        pairs can make it (``n >= 3``); with fewer pairs only the ``x, y`` rows of (C.1) are
+        solved, ``I = K_xy^+ (B - b_xy)``: asking for ``B_z = 0`` as well would trade in-plane
+        accuracy for a vertical field that the pairs cannot cancel and that exerts no torque
+        about the vertical on a planar swimmer's in-plane magnetisations.
+        """
         B = np.asarray(field, dtype=float)
-        d = self.gain.shape[0]
+        K, b = self.gain, self.offset
+        d, n = K.shape
         if B.shape[-1:] == (2,) and d == 3:
-            B = np.concatenate([B, np.zeros((*B.shape[:-1], 1))], axis=-1)
-        if B.shape[-1:] != (d,):
+            if n < 3:
+                K, b = K[:2], b[:2]
+            else:
+                B = np.concatenate([B, np.zeros((*B.shape[:-1], 1))], axis=-1)
+        if B.shape[-1:] != (K.shape[0],):
             raise GeoswimError(f"this calibration has {d} field components, got {B.shape}")
-        return (B - self.offset) @ np.linalg.pinv(self.gain).T
+        return (B - b) @ np.linalg.pinv(K).T
 
     def drive(
         self,
@@ -240,7 +250,10 @@ def load_calibration(path: str | Path) -> CoilCalibration:
     except GeoswimError as err:
         raise GeoswimError(f"{path}: {err}") from None
     if K.shape[0] not in (2, 3) or not 1 <= K.shape[1] <= 3:
-        raise GeoswimError(f"{path}: gain_T_per_A must be 2x2 to 3x3, got {K.shape}")
+        raise GeoswimError(
+            f"{path}: gain_T_per_A must have 2 or 3 rows (field components) and 1 to 3 "
+            f"columns (coil pairs), got {K.shape}"
+        )
     nan = np.full_like(K, math.nan)
     return CoilCalibration(
         gain=K,

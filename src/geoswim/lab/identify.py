@@ -22,10 +22,12 @@ refitted) checks these standard errors.
 Parameters (:data:`KINEMATIC_PARAMETERS`, :data:`MAGNETIC_PARAMETERS`):
 
 * kinematic swimmers: ``drag_ratio`` ``c_n / c_t``; ``roll`` the roll coefficient as the ratio
-  ``c_r / (c_t L^2)`` with ``L`` the reference link (0.015 for slender links of aspect ratio
-  20, :func:`geoswim.core.hydro.slender_roll_ratio`); ``lag`` a pure delay [s] of the servos,
-  the robot's shape being ``alpha(t - lag)``.  The overall drag scale does not enter a
-  kinematic swimmer's motion, so it is not a parameter.
+  ``c_r / (c_t L^2)``, applied to every link with its own length ``L`` (0.015 for slender
+  links of aspect ratio 20, :func:`geoswim.core.hydro.slender_roll_ratio`; a chain that fixes
+  one ``c_r`` for all links keeps it so, ``L`` then being the reference link); ``lag`` a pure
+  delay [s] of the servos, the robot's shape being ``alpha(t - lag)`` from the first tracked
+  frame on (the gait is taken as already running then, not as starting from rest).  The
+  overall drag scale does not enter a kinematic swimmer's motion, so it is not a parameter.
 * magnetic swimmers: ``c_t`` (every link's ``c_t`` and ``c_n`` scaled together) or,
   equivalently, ``T_m = c_t L^3 / (V h B)`` (Eq. 4.6) -- the two are one parameter and fitting
   both is refused as not identifiable; ``ratio`` ``m_t2 / m_t1`` (links 2..N scaled together);
@@ -124,6 +126,17 @@ class KinematicModel:
             "lag": self.lag,
         }
 
+    def _drag(self, values: dict[str, float]) -> RFTDrag:
+        """The drag for ``values``, keeping the chain's own roll law: ``roll`` is ``c_r / (c_t
+        L^2)`` of every link (``L`` each link's own length) unless the chain fixes one ``c_r``
+        for all links, which is then ``roll c_t L_ref^2``."""
+        d: RFTDrag = self.chain.drag  # type: ignore[assignment]
+        c_n = values["drag_ratio"] * d.c_t
+        if d.c_roll is not None:
+            L = self.chain.body_length
+            return RFTDrag(c_t=d.c_t, c_n=c_n, c_roll=values["roll"] * d.c_t * L**2)
+        return RFTDrag(c_t=d.c_t, c_n=c_n, roll_ratio=values["roll"])
+
     def scale(self, name: str, value: float) -> float:
         """The typical size of parameter ``name`` at ``value`` (for scaling the fit)."""
         return 0.1 * self.gait.period if name == "lag" else max(abs(value), 1e-6)
@@ -136,12 +149,7 @@ class KinematicModel:
 
     def predict(self, values: dict[str, float], t: Array, names: Sequence[str] = ()) -> Array:
         """The tracked point [m] at lab times ``t`` for the parameter ``values``."""
-        d: RFTDrag = self.chain.drag  # type: ignore[assignment]
-        L = self.chain.body_length
-        drag = RFTDrag(
-            c_t=d.c_t, c_n=values["drag_ratio"] * d.c_t, c_roll=values["roll"] * d.c_t * L**2
-        )
-        chain = dataclasses.replace(self.chain, drag=drag)
+        chain = dataclasses.replace(self.chain, drag=self._drag(values))
         lag = values["lag"]
         T = self.gait.period
         cycles = math.ceil((t[-1] + 1e-12) / T) + 1
