@@ -33,6 +33,11 @@ def test_asymptotic_optimum_is_a_stationary_interior_point_in_gamma():
     assert f[1] >= max(f[0], f[2])
 
 
+def test_asymptotic_optimum_refuses_an_empty_set_of_starts():
+    with pytest.raises(GeoswimError, match="at least one starting ratio"):
+        op.asymptotic_optimum(3, starts=())
+
+
 def test_brute_force_grid_agrees_with_asymptotics():
     ds = op.brute_force([10.0, 30.0], [100.0], eps=0.02, cycles=4)
     asym = [

@@ -165,3 +165,13 @@ def test_bad_integrator_input():
         constant(float("nan"), 1.0)
     with pytest.raises(GeoswimError, match="increasing"):
         simulate_magnetic(ch, constant(0, 1), [1, 0])
+
+
+@pytest.mark.parametrize("part", ["amplitude", "phase", "offset"])
+def test_sinusoid_refuses_a_scalar_where_a_pair_is_needed(part):
+    """A single number is not an ``(x, y)`` pair: a one-line GeoswimError, not a TypeError."""
+    args = {"amplitude": (0.0, 1.0), "phase": (0.0, 0.0), "offset": (0.0, 0.0), part: 1.0}
+    with pytest.raises(GeoswimError, match=f"field {part} must be two finite numbers"):
+        sinusoid(args["amplitude"], 2.0, phase=args["phase"], offset=args["offset"])
+    f = sinusoid(np.array([0.0, 1.0]), 2.0, phase=[0.5, 0.0])
+    assert f.amplitude == (0.0, 1.0) and f.phase == (0.5, 0.0) and f.offset == (0.0, 0.0)

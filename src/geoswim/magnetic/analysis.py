@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TypedDict
 
 import numpy as np
 import xarray as xr
@@ -475,9 +476,15 @@ def basin(
     )
 
 
+class _PrintedTable(TypedDict):
+    columns: tuple[tuple[float, ...], ...]
+    spring: bool
+    rows: dict[str, tuple[float, ...]]
+
+
 #: Tables 4.2-4.5 as read from the thesis (rows: inputs, columns: magnetisations), see
 #: docs/magnetic.md for how the garbled layout was read; ``None`` where the table has no row.
-PRINTED_TABLES = {
+PRINTED_TABLES: dict[str, _PrintedTable] = {
     "4.2": {
         "columns": ((1, 1), (1, 2), (0, 1)),
         "spring": False,

@@ -35,7 +35,7 @@ steps in one batched call.  The design code (:mod:`.design`) differentiates thes
 
 from __future__ import annotations
 
-from typing import Protocol, runtime_checkable
+from typing import Protocol, cast, runtime_checkable
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -229,7 +229,7 @@ def nonuniform_rates(nd: NondimChain, q: ArrayLike, t: float, field: NonUniformF
             [-np.sin(th[i]), np.cos(th[i])], np.eye(N + 2)[2 + i]
         )
         Q += Jc.T @ F
-    return np.linalg.solve(resistance_matrix(nd, th), Q)
+    return cast(Array, np.linalg.solve(resistance_matrix(nd, th), Q))
 
 
 def dissipation(nd: NondimChain, q: ArrayLike, qdot: ArrayLike) -> Array:

@@ -45,7 +45,7 @@ Array = NDArray[np.float64]
 def _vec2(name: str, v: ArrayLike) -> tuple[float, float]:
     a = np.asarray(v, dtype=float).reshape(-1)
     if a.size != 2 or not np.all(np.isfinite(a)):
-        raise GeoswimError(f"{name} must be two finite numbers (x, y), got {v}")
+        raise GeoswimError(f"{name} must be two finite numbers (x, y), got {v!s}")
     return float(a[0]), float(a[1])
 
 
@@ -149,7 +149,10 @@ def sinusoid(
 ) -> Harmonic:
     """``offset + amplitude * sin(2 pi f t + phase)`` per component."""
     return Harmonic(
-        offset=tuple(offset), amplitude=tuple(amplitude), frequency=frequency, phase=tuple(phase)
+        offset=_vec2("field offset", offset),
+        amplitude=_vec2("field amplitude", amplitude),
+        frequency=frequency,
+        phase=_vec2("field phase", phase),
     )
 
 
@@ -261,6 +264,7 @@ class FunctionField(UniformField):
 
     def __call__(self, t: ArrayLike) -> Array:
         t = np.asarray(t, dtype=float)
+        u: Array | None
         try:
             u = np.asarray(self.fn(t), dtype=float)
             if u.shape != (*t.shape, 2):

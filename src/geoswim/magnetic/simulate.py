@@ -267,7 +267,9 @@ def simulate_magnetic(
         L = chain.L
         D = np.asarray(field.gradient_matrix) * L / B
         ubar = _ScaledField(field.uniform, Tm, B)
-        gf = LinearGradientField(ubar, tuple(map(tuple, D)), tuple(np.asarray(field.origin) / L))
+        gf = LinearGradientField(
+            ubar, ((D[0, 0], D[0, 1]), (D[1, 0], D[1, 1])), tuple(np.asarray(field.origin) / L)
+        )
         Y = solve_ivp_reference(
             nd,
             gf,
@@ -369,7 +371,7 @@ def simulate_magnetic_batch(
         segs.append(s)
     t = np.asarray(t_eval, dtype=float)
     tb = np.broadcast_to(t, (Bn, t.shape[-1])) / Tm[:, None]
-    if q0 is None:
+    if q0a is None:
         Q0 = np.zeros((Bn, N + 2))
     else:
         Q0 = np.array(np.broadcast_to(q0a, (Bn, q0a.shape[-1])))

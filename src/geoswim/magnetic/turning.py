@@ -95,15 +95,16 @@ def calibrate_ratios(turning_times: Sequence[ArrayLike], reference: int = 0) -> 
     its standard error) and the ratios ``M_i / M_reference`` are returned with propagated
     standard errors.
     """
-    rates, errs = [], []
+    rate_list: list[float] = []
+    err_list: list[float] = []
     for i, ts in enumerate(turning_times):
         t = np.asarray(ts, dtype=float).reshape(-1)
         if t.size < 1 or not np.all(np.isfinite(t)) or np.any(t <= 0):
             raise GeoswimError(f"turning times of link {i} must be positive and finite")
         r = 1 / t
-        rates.append(r.mean())
-        errs.append(r.std(ddof=1) / math.sqrt(r.size) if r.size > 1 else 0.0)
-    rates, errs = np.array(rates), np.array(errs)
+        rate_list.append(r.mean())
+        err_list.append(r.std(ddof=1) / math.sqrt(r.size) if r.size > 1 else 0.0)
+    rates, errs = np.array(rate_list), np.array(err_list)
     if not 0 <= reference < rates.size:
         raise GeoswimError(f"reference link index must be in [0, {rates.size})")
     ratio = rates / rates[reference]

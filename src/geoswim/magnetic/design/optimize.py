@@ -119,6 +119,8 @@ def asymptotic_optimum(
         )
         if best is None or res.fun < best.fun:
             best = res
+    if best is None:
+        raise GeoswimError("starts must hold at least one starting ratio")
     tag = "asymptotic (Eq. 4.17 as printed)" if printed else "asymptotic"
     return Optimum(
         tuple(float(v) for v in best.x),

@@ -45,6 +45,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -127,7 +128,7 @@ class Expansion:
         """``(C, D)`` of Eq. 4.16: ``theta1 = C sin(omega t) + D cos(omega t)``."""
         N = self.a.shape[0]
         Z = np.linalg.solve(1j * omega * np.eye(N) - self.a, self.b[2:])
-        return Z.real, Z.imag
+        return cast(Array, Z.real), cast(Array, Z.imag)
 
     def mean_rates(self, omega: float, *, printed: bool = False) -> Array:
         """Cycle-mean second-order rates ``<q2'>`` ``(N+2,)`` (``theta`` rows are zero).
