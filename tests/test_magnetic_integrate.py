@@ -174,4 +174,6 @@ def test_sinusoid_refuses_a_scalar_where_a_pair_is_needed(part):
     with pytest.raises(GeoswimError, match=f"field {part} must be two finite numbers"):
         sinusoid(args["amplitude"], 2.0, phase=args["phase"], offset=args["offset"])
     f = sinusoid(np.array([0.0, 1.0]), 2.0, phase=[0.5, 0.0])
-    assert f.amplitude == (0.0, 1.0) and f.phase == (0.5, 0.0) and f.offset == (0.0, 0.0)
+    assert f.amplitude == (0.0, 1.0)
+    assert f.phase == (0.5, 0.0)
+    assert f.offset == (0.0, 0.0)
