@@ -109,6 +109,17 @@ def test_gait_file_with_wrong_variable_count(capsys, tmp_path):
     assert "3 shape variables" in err
 
 
+def test_lab_servo_refuses_a_gait_that_is_not_fourier(capsys, tmp_path):
+    """Servo sinusoids and the mount need a Fourier gait's offset and harmonics: a polygon
+    gait gets one line, not an AttributeError."""
+    f = tmp_path / "poly.toml"
+    f.write_text('type = "polygon"\ncorners = [[0.3, 0.3], [0.6, 0.3], [0.6, 0.6]]\n')
+    code, _, err = run(capsys, "lab", "servo", "--gait-file", str(f))
+    assert code == 2
+    assert "needs a Fourier gait" in err
+    assert err.count("\n") == 1
+
+
 @pytest.mark.parametrize(
     "args",
     [

@@ -26,6 +26,7 @@ from __future__ import annotations
 import math
 import shutil
 from pathlib import Path
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 from numpy.typing import NDArray
@@ -33,6 +34,10 @@ from numpy.typing import NDArray
 from geoswim.core.errors import GeoswimError
 from geoswim.core.files import atomic_path
 from geoswim.core.results import RunResult
+
+if TYPE_CHECKING:
+    from mpl_toolkits.mplot3d.art3d import Line3D
+    from mpl_toolkits.mplot3d.axes3d import Axes3D
 
 __all__ = ["MAX_FRAMES", "MAX_GIF_BYTES", "animate", "frame_indices", "world_links"]
 
@@ -166,9 +171,10 @@ def animate(
         ax.set_ylim(mid[1] - half, mid[1] + half)
         ax.set_aspect("equal")
     else:
-        for setter, m in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), mid, strict=True):
+        ax3 = cast("Axes3D", ax)
+        for setter, m in zip((ax3.set_xlim, ax3.set_ylim, ax3.set_zlim), mid, strict=True):
             setter(m - half, m + half)
-        ax.set_zlabel("z [m]")
+        ax3.set_zlabel("z [m]")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     name = traj.name
@@ -196,13 +202,13 @@ def animate(
             if d == 2:
                 line.set_data(seg[:, 0], seg[:, 1])
             else:
-                line.set_data_3d(seg[:, 0], seg[:, 1], seg[:, 2])
+                cast("Line3D", line).set_data_3d(seg[:, 0], seg[:, 1], seg[:, 2])
         if trail:
             p = path[: i + 1]
             if d == 2:
                 tr.set_data(p[:, 0], p[:, 1])
             else:
-                tr.set_data_3d(p[:, 0], p[:, 1], p[:, 2])
+                cast("Line3D", tr).set_data_3d(p[:, 0], p[:, 1], p[:, 2])
         if arrow is not None:
             b = B[i] / bmax * 0.1
             arrow.set_positions((0.12, 0.85), (0.12 + b[0], 0.85 + b[1]))

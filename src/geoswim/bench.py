@@ -37,6 +37,7 @@ import sys
 import tempfile
 import time
 from collections.abc import Callable
+from typing import TypeVar, cast
 from pathlib import Path
 
 import numpy as np
@@ -46,13 +47,16 @@ from geoswim.core.errors import GeoswimError
 __all__ = ["CASES", "compile_cost", "compile_kernels", "run_all", "table"]
 
 
-def _best(fn: Callable[[], object], repeat: int) -> tuple[float, object]:
+_T = TypeVar("_T")
+
+
+def _best(fn: Callable[[], _T], repeat: int) -> tuple[float, _T]:
     best, out = np.inf, None
     for _ in range(repeat):
         t = time.perf_counter()
         out = fn()
         best = min(best, time.perf_counter() - t)
-    return best, out
+    return best, cast(_T, out)  # repeat >= 1: ``out`` is the last result
 
 
 def _case(name: str, fast_s: float, base_s: float, err: float, base_err: float, **extra) -> dict:
@@ -170,8 +174,8 @@ def magnetic_batch(quick: bool) -> dict:
     n_f = n_r = 6 if quick else 100
     n_sample = 3 if quick else 100
     rtol, atol, cycles = 1e-6, 1e-8, 20
-    F, R = np.meshgrid(np.linspace(1, 100, n_f), np.geomspace(0.1, 10, n_r), indexing="ij")
-    F, R = F.ravel(), R.ravel()  # frequency-major: all the costly 1 Hz trajectories first
+    Fg, Rg = np.meshgrid(np.linspace(1, 100, n_f), np.geomspace(0.1, 10, n_r), indexing="ij")
+    F, R = Fg.ravel(), Rg.ravel()  # frequency-major: all the costly 1 Hz trajectories first
     rng = np.random.default_rng(2026)
     # the baseline sample: positions drawn in a seeded permutation of the grid (kept from the
     # first version of this case, which also ran the batch in that order)
@@ -179,7 +183,9 @@ def magnetic_batch(quick: bool) -> dict:
     sample = order[rng.choice(F.size, n_sample, replace=False)]
     _compiled_grid(R[:2], F[:2], cycles, rtol, atol)
     threads = numba.get_num_threads()
-    counts = sorted({1, min(2, numba.config.NUMBA_NUM_THREADS), threads})
+    # numba.config sets its options at import time, out of the type checker's sight
+    most = numba.config.NUMBA_NUM_THREADS  # type: ignore[attr-defined]
+    counts = sorted({1, min(2, most), threads})
     runs: dict[int, list[float]] = {nt: [] for nt in counts}
     loads: dict[int, list[float]] = {nt: [] for nt in counts}
     for _ in range(1 if quick else 3):  # interleaved, so load changes hit every count alike

@@ -179,11 +179,17 @@ def servo_cmd(
     json_out: bool = typer.Option(False, "--json"),
 ) -> None:
     """Export a gait of the 3D swimmer robot as servo angles, pulses and sinusoid settings."""
+    from geoswim.gaits import FourierGait
     from geoswim.lab import servo_program
 
     output_path("--out", out, (".csv",))
     chain = load_swimmer("swimmer3d")
-    prog = servo_program(chain, resolve_gait(chain, gait, gait_file), cycles=cycles, rate=rate)
+    g = resolve_gait(chain, gait, gait_file)
+    if not isinstance(g, FourierGait):
+        raise GeoswimError(
+            f"lab servo needs a Fourier gait (servo sinusoids), got a {type(g).__name__}"
+        )
+    prog = servo_program(chain, g, cycles=cycles, rate=rate)
     if out is not None:
         prog.write_csv(out)
     res = {"sinusoids": prog.sinusoids, "mount_deg": prog.mount_deg, "samples": prog.t.size}
@@ -272,6 +278,7 @@ def identify_cmd(
                 f"--model {model[min(k, len(model) - 1)]}: a kind = 'run' file is needed "
                 "(swimmer + gait, or magnetic + field + duration)"
             )
+        m: KinematicModel | MagneticModel
         if cfg.magnetic:
             m = MagneticModel(cfg.swimmer, cfg.field, cfg.q0, point=point)
         else:

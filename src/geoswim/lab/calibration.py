@@ -25,6 +25,7 @@ import json
 import math
 from dataclasses import dataclass
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -173,7 +174,7 @@ def fit_calibration(currents: ArrayLike, fields: ArrayLike) -> CoilCalibration:
             else "the currents of the pairs vary together"
         )
         raise GeoswimError(f"the samples cannot separate the gains: {why}")
-    beta, *_ = np.linalg.lstsq(X, B, rcond=None)
+    beta = cast(Array, np.linalg.lstsq(X, B, rcond=None)[0])
     r = B - X @ beta
     s2 = np.sum(r * r, axis=0) / (m - n - 1)
     cinv = np.linalg.inv(X.T @ X)

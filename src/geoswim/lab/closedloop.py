@@ -120,6 +120,12 @@ class _Frames:
         k = self.camera.frame_at(t, self.lost)
         return self.meas[max(k, 0)]
 
+    def observe_pose(self, t: float) -> tuple[Array, Array]:
+        """:meth:`observe` of frames recorded with their attitudes: position and rotation."""
+        x, R = self.observe(t)
+        assert R is not None, "these frames were recorded without attitudes"
+        return x, R
+
 
 @dataclass
 class LoopResult:
@@ -264,7 +270,7 @@ def steer_robot(
 
     for target in wp:
         for _ in range(max_legs):
-            x, R = frames.observe(now)
+            x, R = frames.observe_pose(now)
             dist = float(np.linalg.norm(target - x))
             if dist < tol:
                 reached += 1
@@ -277,7 +283,7 @@ def steer_robot(
                 if math.degrees(attitude_error(R, R_new)) < ang:
                     break
                 run(plan_rotation(library, R.T @ R_new))
-                x, R = frames.observe(now)
+                x, R = frames.observe_pose(now)
             x, _ = frames.observe(now)
             step, _ = shot_length(library, float(np.linalg.norm(target - x)))
             run([step])

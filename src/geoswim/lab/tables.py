@@ -95,9 +95,9 @@ def read_table(
         (i for i, (_, r) in enumerate(rows) if set(want) <= {_key(c) for c in r}), None
     )
     if header_at is None:
-        first = f"; line {rows[0][0]} reads {','.join(rows[0][1])[:60]!r}" if rows else ""
+        shown = f"; line {rows[0][0]} reads {','.join(rows[0][1])[:60]!r}" if rows else ""
         raise GeoswimError(
-            f"{path}: no header row with the columns {', '.join(required)} of a {what}{first}"
+            f"{path}: no header row with the columns {', '.join(required)} of a {what}{shown}"
         )
     hline, header = rows[header_at]
     keys = [_key(c) for c in header]
