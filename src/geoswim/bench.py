@@ -37,8 +37,8 @@ import sys
 import tempfile
 import time
 from collections.abc import Callable
-from typing import TypeVar, cast
 from pathlib import Path
+from typing import TypeVar, cast
 
 import numpy as np
 
