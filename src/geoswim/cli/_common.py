@@ -11,11 +11,13 @@ from geoswim.core.errors import GeoswimError
 
 if TYPE_CHECKING:
     from geoswim.core.plotting import PlotResult
+    from geoswim.core.units import LengthUnit
 
 __all__ = [
     "check_option_arity",
     "emit_json",
     "finite",
+    "length_unit_option",
     "output_path",
     "save_figure",
 ]
@@ -78,6 +80,15 @@ def finite(name: str, *values: float) -> None:
     for v in values:
         if not math.isfinite(v):
             raise GeoswimError(f"{name} must be finite, got {v}")
+
+
+def length_unit_option(value: str) -> LengthUnit:
+    """``--length-unit VALUE`` as one of :data:`~geoswim.core.units.LENGTH_UNITS`, or a
+    one-line error listing them."""
+    from geoswim.core.units import LENGTH_UNITS
+    from geoswim.core.validate import choice
+
+    return LENGTH_UNITS[LENGTH_UNITS.index(choice("--length-unit", value, LENGTH_UNITS))]
 
 
 def output_path(option: str, path: Path | None, suffixes: tuple[str, ...] = ()) -> Path | None:

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import typer
 
-from geoswim.cli._common import emit_json, print_fields
+from geoswim.cli._common import emit_json, length_unit_option, print_fields
 from geoswim.cli._core import (
     DRAG,
     LINK,
@@ -17,8 +17,6 @@ from geoswim.cli._core import (
     resolve_gait,
     shape_values,
 )
-from geoswim.core.units import LENGTH_UNITS
-from geoswim.core.validate import choice
 
 __all__ = ["LENGTH_UNIT", "register"]
 
@@ -83,14 +81,14 @@ def register(app: typer.Typer, magnetic_app: typer.Typer) -> None:
 
         from geoswim.kinematic.metric import evaluate_gait
 
-        unit = choice("--length-unit", length_unit, LENGTH_UNITS)
+        unit = length_unit_option(length_unit)
         chain = load_swimmer(swimmer, link_length, drag_ratio, drag)
         g = resolve_gait(chain, gait, gait_file)
         res = evaluate_gait(
             chain,
             g,
             direction=direction,
-            length_unit=unit,  # type: ignore[arg-type]
+            length_unit=unit,
             steps_per_cycle=steps_per_cycle,
         )
         out = res.summary()

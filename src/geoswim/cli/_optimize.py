@@ -7,10 +7,9 @@ from pathlib import Path
 
 import typer
 
-from geoswim.cli._common import emit_json, output_path, print_fields
+from geoswim.cli._common import emit_json, length_unit_option, output_path, print_fields
 from geoswim.cli._core import DRAG, LINK, RATIO, SWIMMER, load_swimmer
 from geoswim.core.errors import GeoswimError
-from geoswim.core.units import LENGTH_UNITS
 from geoswim.core.validate import choice
 
 __all__ = ["register"]
@@ -73,7 +72,7 @@ def register(app: typer.Typer, magnetic_app: typer.Typer) -> None:
 
         objective = choice("--objective", objective, ("displacement", "efficiency"))
         basis = choice("--basis", basis, ("fourier", "spline"))
-        unit = choice("--length-unit", length_unit, LENGTH_UNITS)
+        unit = length_unit_option(length_unit)
         if order < 1:
             raise GeoswimError(f"--order must be at least 1, got {order}")
         if starts < 1:

@@ -28,7 +28,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Any, Literal, cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -52,6 +52,8 @@ __all__ = [
 ]
 
 Array = NDArray[np.float64]
+Mask = NDArray[np.bool_]
+Index = NDArray[np.integer[Any]]
 
 
 @dataclass(frozen=True)
@@ -152,7 +154,15 @@ class LinkChain:
     def body_length(self) -> float:
         """The characteristic length used for 'body lengths': the reference link's length
         (the unit ``"link"`` of :mod:`geoswim.core.units`)."""
-        return length_scale(self.lengths, self.reference, "link")
+        return length_scale(self.lengths, self.reference_link, "link")
+
+    @property
+    def reference_link(self) -> int:
+        """Index of the link that carries the body frame (``reference`` once
+        ``__post_init__`` has resolved the default middle link)."""
+        ref = self.reference
+        assert ref is not None, "LinkChain.__post_init__ resolves the reference link"
+        return ref
 
     @property
     def offsets(self) -> Array:
@@ -210,15 +220,15 @@ class LinkChain:
         """Pose ``g_{r,i}`` of each link's centre frame in the body (reference) frame;
         shape (..., n_links, 4, 4)."""
         rel = self.relative_transforms(alpha)
-        r = self.reference
+        r = self.reference_link
         shape = rel[0].shape[:-2]
-        poses: list[Array | None] = [None] * self.n_links
-        poses[r] = np.broadcast_to(np.eye(4), (*shape, 4, 4)).astype(rel[0].dtype)
+        # every entry is set below; the reference link's pose is the identity
+        poses = [np.broadcast_to(np.eye(4), (*shape, 4, 4)).astype(rel[0].dtype)] * self.n_links
         for i in range(r + 1, self.n_links):
             poses[i] = poses[i - 1] @ rel[i - 1]
         for i in range(r - 1, -1, -1):
             poses[i] = poses[i + 1] @ SE3.inverse(rel[i])
-        return np.stack(poses, axis=-3)  # type: ignore[arg-type]
+        return np.stack(poses, axis=-3)
 
     def link_jacobians(self, alpha: ArrayLike, poses: Array | None = None) -> Array:
         """Body Jacobians: ``(g_{r,i}^-1 d g_{r,i} / d alpha_k)^vee`` for every link; shape
@@ -228,7 +238,7 @@ class LinkChain:
         if poses is None:
             poses = self.link_poses(alpha)
         eta = self.joint_twists()
-        r = self.reference
+        r = self.reference_link
         J = np.zeros((*poses.shape[:-3], self.n_links, 6, self.n_joints), dtype=poses.dtype)
         inv = SE3.inverse(poses)
         for i in range(self.n_links):
@@ -249,7 +259,7 @@ class LinkChain:
         axis = np.einsum("...ij,j->...i", poses[..., :3, :3], e)
         return centre - L / 2 * axis, centre + L / 2 * axis
 
-    def _crossings(self, a: Array) -> tuple[Array, Array, Array]:
+    def _crossings(self, a: Array) -> tuple[Index, Index, Mask]:
         """For the pairs ``(i, k)`` of non-adjacent links (``i < k - 1``, in row order), the
         mask ``apart (n_shapes, n_pairs)`` of flattened shapes where they stay apart.
 
@@ -280,7 +290,7 @@ class LinkChain:
                 apart[sh, p0 + pc] = d >= tol
         return i, k, apart
 
-    def valid_shapes(self, alpha: ArrayLike) -> Array:
+    def valid_shapes(self, alpha: ArrayLike) -> Mask:
         """Mask of shapes (``alpha.shape[:-1]``) that :meth:`check_shape` accepts: no joint
         turned by pi or more, no two links crossing."""
         a = np.asarray(self._check_alpha(alpha), dtype=float)
@@ -311,9 +321,9 @@ class LinkChain:
         if self.n_links < 3:
             return
         i, k, apart = self._crossings(a)
-        bad = ~apart.all(axis=0)
-        if np.any(bad):
-            p = int(np.argmax(bad))  # the first offending pair in (i, k) order
+        crossed = ~apart.all(axis=0)
+        if np.any(crossed):
+            p = int(np.argmax(crossed))  # the first offending pair in (i, k) order
             where = a.reshape(-1, a.shape[-1])[np.argmin(apart[:, p])]
             raise GeoswimError(
                 f"links {i[p] + 1} and {k[p] + 1} intersect at shape {where.tolist()}: "
@@ -370,7 +380,11 @@ def _lengths(n_links: int, link_length: float | Sequence[float]) -> tuple[float,
     """One length per link from a scalar or a sequence."""
     if n_links < 2:
         raise GeoswimError(f"a chain needs at least 2 links, got {n_links}")
-    lengths = (float(link_length),) * n_links if np.isscalar(link_length) else tuple(link_length)
+    lengths = (
+        (float(cast(float, link_length)),) * n_links
+        if np.isscalar(link_length)
+        else tuple(cast(Sequence[float], link_length))
+    )
     if len(lengths) != n_links:
         raise GeoswimError(f"{n_links} links need {n_links} lengths, got {len(lengths)}")
     return lengths
@@ -422,7 +436,8 @@ def spatial_chain(
         raise GeoswimError(f"{n_links} links need {n_links - 1} joint axes, got {len(axes)}")
     return LinkChain(
         lengths=lengths,
-        joints=tuple(Joint(tuple(a)) for a in axes),
+        # Joint checks that each axis is a 3-vector
+        joints=tuple(Joint(cast(tuple[float, float, float], tuple(a))) for a in axes),
         link_axis=(1.0, 0.0, 0.0),
         reference=reference,
         drag=_drag(drag, drag_ratio, False, lengths[0]),

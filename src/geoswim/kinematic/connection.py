@@ -36,6 +36,7 @@ complex step, exact to rounding.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -88,7 +89,7 @@ def chain_terms(chain: LinkChain, alpha: ArrayLike) -> ChainTerms:
     poses = chain.link_poses(alpha)
     Ad = SE3.Ad(SE3.inverse(poses))  # Ad_{g_{r,i}^-1}: body twist -> link i twist
     omega = np.swapaxes(Ad, -1, -2) @ chain.resistances @ Ad
-    r, n = chain.reference, chain.n_links
+    r, n = chain.reference_link, chain.n_links
     zeta = (SE3.Ad(poses[..., 1:, :, :]) @ chain.joint_twists()[:, :, None])[..., 0]
     cum = np.cumsum(omega, axis=-3)  # cum[i] = sum_{m <= i} Omega_m
     total = cum[..., -1, :, :]
@@ -143,7 +144,7 @@ def local_connection(chain: LinkChain, alpha: ArrayLike, *, check: bool = True) 
         alpha = checked_shapes(chain, alpha)
     terms = chain_terms(chain, alpha)
     omega_a = np.einsum("...kij,...kj->...ik", terms.outboard, terms.zeta)
-    return np.linalg.solve(*_planar_rows(chain, terms.total, omega_a))
+    return cast(Array, np.linalg.solve(*_planar_rows(chain, terms.total, omega_a)))
 
 
 def connection_from_jacobians(chain: LinkChain, alpha: ArrayLike) -> Array:
@@ -156,7 +157,7 @@ def connection_from_jacobians(chain: LinkChain, alpha: ArrayLike) -> Array:
     AdT_R = np.einsum("...nji,njk->...nik", Ad, chain.resistances)
     omega_xi = np.einsum("...nik,...nkl->...il", AdT_R, Ad)
     omega_a = np.einsum("...nik,...nkl->...il", AdT_R, J)
-    return np.linalg.solve(*_planar_rows(chain, omega_xi, omega_a))
+    return cast(Array, np.linalg.solve(*_planar_rows(chain, omega_xi, omega_a)))
 
 
 def connection_derivative(chain: LinkChain, alpha: ArrayLike, *, check: bool = True) -> Array:
@@ -179,11 +180,12 @@ def planar_connection_world(chain: LinkChain, alpha: ArrayLike) -> Array:
     """
     if not chain.planar:
         raise GeoswimError("the world-frame route is for planar chains")
-    if not isinstance(chain.drag, RFTDrag):
+    drag = chain.drag
+    if not isinstance(drag, RFTDrag):
         raise GeoswimError("the world-frame route integrates RFT: use an RFTDrag chain")
     alpha = np.asarray(alpha, dtype=float)
     shape = alpha.shape[:-1]
-    n, r = chain.n_links, chain.reference
+    n, r = chain.n_links, chain.reference_link
     L = chain.lengths
     phi = alpha - chain.offsets
     # World angles theta_i with theta_r = 0; each joint adds its rotation downstream.
@@ -218,9 +220,7 @@ def planar_connection_world(chain: LinkChain, alpha: ArrayLike) -> Array:
         F = np.zeros((*shape, 2))
         tau = np.zeros(shape)
         for i in range(n):
-            Fi, ti = link_wrench_world(
-                p[i], v[i], theta[i], w[i], L[i], chain.drag, about=np.zeros(2)
-            )
+            Fi, ti = link_wrench_world(p[i], v[i], theta[i], w[i], L[i], drag, about=np.zeros(2))
             F = F + Fi
             tau = tau + ti
         return np.concatenate([F, tau[..., None]], -1)
@@ -239,4 +239,4 @@ def planar_connection_world(chain: LinkChain, alpha: ArrayLike) -> Array:
     M_u = np.stack(cols_u, -1)
     M_a = np.stack(cols_a, -1)
     # M_u xi + M_a alpha_dot = 0  =>  xi = -M_u^-1 M_a alpha_dot  =>  A = M_u^-1 M_a.
-    return np.linalg.solve(M_u, M_a)
+    return cast(Array, np.linalg.solve(M_u, M_a))

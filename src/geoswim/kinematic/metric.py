@@ -94,7 +94,7 @@ def power_metric(chain: LinkChain, alpha: ArrayLike) -> Array:
     G = np.einsum("...ki,...li->...kl", z, W)  # z_k^T S_l z_l
     Gt = np.einsum("...ki,...li->...kl", Wt, z)  # z_k^T S_k z_l
     k = np.arange(chain.n_joints)
-    r = chain.reference
+    r = chain.reference_link
     far = k >= r
     same = far[:, None] == far[None, :]
     # On the far side the larger index is farther out, on the near side the smaller one.
@@ -118,7 +118,7 @@ def power(chain: LinkChain, alpha: ArrayLike, alpha_dot: ArrayLike) -> Array:
     xi = -np.linalg.solve(total, W[..., None])[..., 0]
     zero = np.zeros_like(c[..., :1, :])
     Cp = np.concatenate([zero, np.cumsum(c, axis=-2)], axis=-2)  # Cp[m] = sum_{k<m} c_k
-    r = chain.reference
+    r = chain.reference_link
     sgn = np.sign(np.arange(chain.n_links) - r)[:, None]
     V = xi[..., None, :] + sgn * (Cp - Cp[..., r : r + 1, :])
     return np.einsum("...ni,...nij,...nj->...", V, omega, V)
@@ -281,7 +281,7 @@ def evaluate_gait(
 
     gait = check_gait(gait)
     direction = _check_direction(chain, direction)
-    scale = length_scale(chain.lengths, chain.reference, length_unit)
+    scale = length_scale(chain.lengths, chain.reference_link, length_unit)
     traj = simulate_gait(chain, gait, cycles=1, steps_per_cycle=steps_per_cycle)
     d = 2 if chain.planar else 3  # translation components
     disp = np.concatenate([traj.final_position / scale, np.atleast_1d(traj.final_rotation)])
@@ -304,6 +304,6 @@ def evaluate_gait(
         direction=direction,
         length_unit=length_unit,
         unit_lengths={
-            u: length_scale(chain.lengths, chain.reference, u) for u in ("link", "total")
+            u: length_scale(chain.lengths, chain.reference_link, u) for u in ("link", "total")
         },
     )

@@ -53,6 +53,7 @@ import math
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -62,7 +63,7 @@ from threadpoolctl import threadpool_limits
 
 from geoswim.core.errors import GeoswimError
 from geoswim.core.lie import SE2, SE3, SO3
-from geoswim.core.units import length_scale
+from geoswim.core.units import LengthUnit, length_scale
 from geoswim.core.validate import choice, integer, positive
 from geoswim.gaits import FourierGait, Gait
 from geoswim.kinematic.bodies import LinkChain, segment_closest_parameters
@@ -242,7 +243,7 @@ class GaitObjective:
     objective: str
     component: int
     steps: int
-    length_unit: str = "link"
+    length_unit: LengthUnit = "link"
     max_rotation: float | None = None
     max_translation: float | None = None
     joint_limits: Array | None = None
@@ -258,7 +259,7 @@ class GaitObjective:
         ts = T * np.arange(n_samples) / n_samples
         self._Bs, self._dBs = self.basis(ts)
         self.orientation = np.ones(self.chain.n_joints - 1)
-        self._scale = length_scale(self.chain.lengths, self.chain.reference, self.length_unit)
+        self._scale = length_scale(self.chain.lengths, self.chain.reference_link, self.length_unit)
         self._group = SE2 if self.chain.planar else SE3
         self._pairs = [
             (i, k) for i in range(self.chain.n_links) for k in range(i + 2, self.chain.n_links)
@@ -347,11 +348,14 @@ class GaitObjective:
         """Metric path length (Gauss quadrature on the Magnus nodes) and its gradient, with
         ``dM/dalpha`` by the complex step (one batched call for all joints)."""
         nj = self.chain.n_joints
+        metric = self.metric
+        if metric is None:
+            raise GeoswimError("the efficiency objective needs a metric (e.g. power_metric)")
         if gradient:
-            Mc = self.metric(self.chain, alpha[None] + 1j * _H * np.eye(nj)[:, None, :])
+            Mc = metric(self.chain, alpha[None] + 1j * _H * np.eye(nj)[:, None, :])
             M, dM = Mc[0].real, np.moveaxis(Mc.imag / _H, 0, -1)  # dM[..., k] = dM/dalpha_k
         else:
-            M = self.metric(self.chain, alpha)
+            M = metric(self.chain, alpha)
         Ma = np.einsum("tij,tj->ti", M, adot)
         sq = np.sqrt(np.maximum(np.einsum("ti,ti->t", adot, Ma), 1e-300))
         wts = self._h / 2
@@ -369,11 +373,17 @@ class GaitObjective:
         ev = self.evaluate(p, gradient)
         v = ev.comps[self.component]
         if self.objective == "efficiency":
+            assert ev.path is not None  # evaluate() adds the path for this objective
             if not gradient:
                 return v / ev.path
+            assert ev.dcomps is not None
+            assert ev.dpath is not None
             dv = ev.dcomps[self.component] / ev.path - v * ev.dpath / ev.path**2
             return v / ev.path, dv
-        return (v, ev.dcomps[self.component]) if gradient else v
+        if not gradient:
+            return v
+        assert ev.dcomps is not None  # evaluate(p, True) adds the gradients
+        return v, ev.dcomps[self.component]
 
     # constraints
     def _leak_indices(self) -> tuple[list[int], list[int]]:
@@ -397,7 +407,7 @@ class GaitObjective:
         families = [(self._joint_family, j) for j in range(2 * nj)]
         families += [(self._clearance_family, m) for m in range(len(self._pairs))]
         families += [(self._turning_family, m) for m in range(2 * (nj - 1))]
-        self.shape_constraints = [
+        self.shape_constraints: list[dict[str, Any]] = [
             {
                 "type": "ineq",
                 "fun": lambda p, f=f, m=m: self._family(p, f, m, False),
@@ -685,7 +695,7 @@ def optimize_gait(
     max_translation: float | None = None,
     joint_limits: Sequence[Sequence[float]] | ArrayLike | None = None,
     callback: Callable[[int, float, object], bool | None] | None = None,
-    length_unit: str = "link",
+    length_unit: LengthUnit = "link",
     steps_per_cycle: int | None = None,
     max_iterations: int = 200,
 ) -> GaitOptimum:

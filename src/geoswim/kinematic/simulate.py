@@ -49,7 +49,7 @@ GAUSS_NODES = np.array([0.5 - _SQ3 / 6, 0.5 + _SQ3 / 6])
 _CHUNK = 4096
 
 
-def magnus_steps(group, xi: Array, h: float) -> Array:
+def magnus_steps(group, xi: Array, h: float | Array) -> Array:
     """Fourth-order Magnus step maps ``exp(Omega_n)`` from body twists at the two Gauss nodes
     of each step, ``xi`` of shape (n, 2, dim):
     ``Omega = h/2 (X_1 + X_2) + sqrt(3)/12 h^2 [X_1, X_2]`` (right multiplication)."""
@@ -149,7 +149,7 @@ class GaitTrajectory:
     @property
     def reference_link(self) -> int:
         """The link the body frame is attached to."""
-        return self.chain.reference
+        return self.chain.reference_link
 
     def link_positions(self, index: ArrayLike | None = None) -> tuple[Array, Array]:
         """Start and end of every link in the world frame at the samples ``index`` (all by
@@ -185,7 +185,7 @@ class GaitTrajectory:
         ``"link"`` of :mod:`geoswim.core.units`)."""
         d = self.positions[-1] - self.positions[0]
         return float(
-            np.linalg.norm(d) / length_scale(self.chain.lengths, self.chain.reference, "link")
+            np.linalg.norm(d) / length_scale(self.chain.lengths, self.chain.reference_link, "link")
         )
 
     @property
@@ -216,7 +216,9 @@ class GaitTrajectory:
             "final_position_m": self.final_position,
             "final_rotation_rad": rot,
             **displacement_fields(
-                self.positions[-1] - self.positions[0], self.chain.lengths, self.chain.reference
+                self.positions[-1] - self.positions[0],
+                self.chain.lengths,
+                self.chain.reference_link,
             ),
         }
         return to_jsonable(out)
@@ -278,11 +280,11 @@ def simulate_gait(
             f"{chain.n_joints} joints"
         )
     group = SE2 if chain.planar else SE3
-    steps = float(cycles) * float(steps_per_cycle)
+    n_total = float(cycles) * float(steps_per_cycle)
     budget.check(
-        f"simulating {steps:.3g} Magnus steps ({cycles:g} cycles x {steps_per_cycle})",
-        nbytes=steps / save_every * (40 + 2 * gait.n) * 8 * 4,
-        seconds=steps * 2e-5,
+        f"simulating {n_total:.3g} Magnus steps ({cycles:g} cycles x {steps_per_cycle})",
+        nbytes=n_total / save_every * (40 + 2 * gait.n) * 8 * 4,
+        seconds=n_total * 2e-5,
         advice="lower cycles or steps_per_cycle",
     )
     n_steps = max(1, round(cycles * steps_per_cycle))
@@ -293,7 +295,7 @@ def simulate_gait(
         )
     T = cycles * gait.period
     h = T / n_steps
-    t = _snap_breaks(t0 + h * np.arange(n_steps + 1), gait)
+    t = _snap_breaks(t0 + h * np.arange(n_steps + 1, dtype=float), gait)
     if check:
         chain.check_shape(gait.sample(gait.resolution))
     g_start = None if g0 is None else _check_pose(g0, group.matrix_size)
@@ -311,6 +313,8 @@ def simulate_gait(
             g0=g_start,
             save="all",
         )
+        assert res.g is not None  # save="all" keeps every pose and the odometry
+        assert res.odometry is not None
         return GaitTrajectory(
             t=t, g=res.g[0], alpha=gait.alpha(t), chain=chain, gait=gait, odometry=res.odometry[0]
         )

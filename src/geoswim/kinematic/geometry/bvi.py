@@ -249,5 +249,7 @@ def body_velocity_integrals(
         disp, log = net_displacement(chain, gait, steps_per_cycle=steps_per_cycle)
     else:
         disp = log = np.full(m, np.nan)
-    units = {u: length_scale(chain.lengths, chain.reference, u) for u in LENGTH_UNITS}
+    units: dict[str, float] = {
+        u: length_scale(chain.lengths, chain.reference_link, u) for u in LENGTH_UNITS
+    }
     return BVIResult(row_labels(chain), curl, curl - br, line, disp, log, units)

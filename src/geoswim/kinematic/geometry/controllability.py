@@ -39,6 +39,7 @@ one by more than ``rtol`` (too coarse to resolve ``A``).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 import xarray as xr
@@ -163,7 +164,7 @@ def controllability_fields(
 
 def _sigma_min(M: Array) -> Array:
     """Smallest of the ``min(rows, cols)`` singular values, batched."""
-    return np.linalg.svd(M, compute_uv=False)[..., -1]
+    return cast(Array, np.linalg.svd(M, compute_uv=False)[..., -1])
 
 
 @dataclass

@@ -43,7 +43,7 @@ from numpy.typing import ArrayLike, NDArray
 from geoswim.core import budget
 from geoswim.core.errors import GeoswimError
 from geoswim.core.lie import SE2, SE3
-from geoswim.kinematic.bodies import LinkChain
+from geoswim.kinematic.bodies import LinkChain, Mask
 from geoswim.kinematic.connection import connection_derivative, local_connection, row_labels
 
 __all__ = [
@@ -193,7 +193,7 @@ def shape_grid(domain, n: int) -> tuple[Array, Array]:
     return axes[0], axes[1]
 
 
-def valid_shapes(chain: LinkChain, alpha: ArrayLike) -> Array:
+def valid_shapes(chain: LinkChain, alpha: ArrayLike) -> Mask:
     """Boolean mask, shape ``alpha.shape[:-1]``: True where :meth:`LinkChain.check_shape`
     would accept the shape (see :meth:`LinkChain.valid_shapes`)."""
     return chain.valid_shapes(alpha)

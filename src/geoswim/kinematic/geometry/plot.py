@@ -19,7 +19,7 @@ from geoswim.gaits import FourierGait
 __all__ = ["plot_bvi_error", "plot_connection", "plot_curvature", "plot_sigma_min"]
 
 #: Figure titles of the curvature variables; ``curvature`` is titled by the dataset's ``form``.
-_LABELS = {
+_LABELS: dict[str | tuple[str, str | None], str] = {
     "curl_A": "curl A (raw odometry, Eq. 3.18)",
     "bracket": "[A1, A2] (Lie bracket term)",
     ("curvature", "curl"): "curl A (raw odometry, Eq. 3.18)",

@@ -84,14 +84,14 @@ def averaged_frame(positions: ArrayLike, *, centred: bool = False) -> AveragedFr
 
 def rotation_between(a: ArrayLike, b: ArrayLike) -> Array:
     """Shortest rotation taking unit vector ``a`` to unit vector ``b``."""
-    a = np.asarray(a, float) / np.linalg.norm(a)
-    b = np.asarray(b, float) / np.linalg.norm(b)
-    c = np.cross(a, b)
-    s, d = np.linalg.norm(c), float(a @ b)
+    ua = np.asarray(a, float) / np.linalg.norm(a)
+    ub = np.asarray(b, float) / np.linalg.norm(b)
+    c = np.cross(ua, ub)
+    s, d = np.linalg.norm(c), float(ua @ ub)
     if s < 1e-12:
         if d > 0:
             return np.eye(3)
-        perp = np.cross(a, np.eye(3)[np.argmin(np.abs(a))])
+        perp = np.cross(ua, np.eye(3)[np.argmin(np.abs(ua))])
         return SO3.exp(np.pi * perp / np.linalg.norm(perp))
     return SO3.exp(c / s * np.arctan2(s, d))
 
@@ -101,7 +101,7 @@ def r_des(V: ArrayLike, direction: ArrayLike = (1.0, 0.0, 0.0)) -> Array:
     ``direction = X_W`` this is the thesis's ``V^-1``."""
     e = np.asarray(direction, dtype=float)
     if e.shape != (3,) or not np.all(np.isfinite(e)) or np.linalg.norm(e) == 0:
-        raise GeoswimError(f"direction must be a finite nonzero 3-vector, got {direction}")
+        raise GeoswimError(f"direction must be a finite nonzero 3-vector, got {direction!s}")
     return rotation_between((1.0, 0.0, 0.0), e) @ np.asarray(V, float).T
 
 

@@ -35,9 +35,9 @@ def evaluate(
         pos_err.append(r.final_error_body_lengths)
         pos_cyc.append(r.total_cycles)
     for R in Rotation.random(n_attitudes, random_state=rng).as_matrix().reshape(-1, 3, 3):
-        r = reorient(lib, R)
-        att_err.append(r.final_attitude_error_deg)
-        att_cyc.append(r.total_cycles)
+        ro = reorient(lib, R)
+        att_err.append(ro.final_attitude_error_deg)
+        att_cyc.append(ro.total_cycles)
 
     def stats(x):
         return {"median": float(np.median(x)), "max": float(np.max(x))} if x else {}

@@ -149,6 +149,13 @@ class PrimitiveLibrary:
                 )
             self.max_scale.setdefault(name, 1.0)
 
+    @property
+    def home_shape(self) -> Array:
+        """The rest shape ``home`` (``__post_init__`` resolves the default straight shape)."""
+        home = self.home
+        assert home is not None, "PrimitiveLibrary.__post_init__ resolves the home shape"
+        return home
+
     # -- gaits -----------------------------------------------------------------------------
     def split(self, primitive: str) -> tuple[str, bool]:
         """Base name and whether ``primitive`` is reversed; unknown names are refused."""
@@ -173,7 +180,9 @@ class PrimitiveLibrary:
         if key not in self._cache:  # the loop and the segment from home must be valid shapes
             u = np.linspace(0.0, 1.0, 17)[:, None]
             self.chain.check_shape(
-                np.concatenate([g.sample(128), self.home + u * (g.alpha(0.0) - self.home)])
+                np.concatenate(
+                    [g.sample(128), self.home_shape + u * (g.alpha(0.0) - self.home_shape)]
+                )
             )
             self._cache[key] = True
         return g.reversed() if rev else g
@@ -192,14 +201,16 @@ class PrimitiveLibrary:
         """Net motion of home -> start, ``frac`` of a cycle, end -> home."""
         gait = self.gait(primitive, scale)
         start = gait.alpha(0.0)
-        S = segment_poses(self.chain, self.home, start, steps=self.segment_steps)[-1]
+        S = segment_poses(self.chain, self.home_shape, start, steps=self.segment_steps)[-1]
         if frac <= 0:
             return np.eye(4)
         tr = simulate_gait(
             self.chain, gait, cycles=frac, steps_per_cycle=self.steps_per_cycle, g0=S
         )
         end = gait.alpha(frac * gait.period)
-        return segment_poses(self.chain, end, self.home, steps=self.segment_steps, g0=tr.g[-1])[-1]
+        return segment_poses(
+            self.chain, end, self.home_shape, steps=self.segment_steps, g0=tr.g[-1]
+        )[-1]
 
     def step_motion(self, step: PlanStep) -> Array:
         """Net motion of a plan step, composed from cached cycles: ``M^n P(f)``."""
@@ -243,7 +254,7 @@ class PrimitiveLibrary:
             gait = self.gait(s.primitive, s.scale)
             start = gait.alpha(0.0)
             pieces = []
-            seg = segment_poses(self.chain, self.home, start, steps=self.segment_steps, g0=g)
+            seg = segment_poses(self.chain, self.home_shape, start, steps=self.segment_steps, g0=g)
             pieces.append((seg, 0.25 * gait.period))
             poses = self._run(gait, s.cycles, seg[-1])
             pieces.append((poses, s.cycles * gait.period))
@@ -251,7 +262,7 @@ class PrimitiveLibrary:
             pieces.append(
                 (
                     segment_poses(
-                        self.chain, end, self.home, steps=self.segment_steps, g0=poses[-1]
+                        self.chain, end, self.home_shape, steps=self.segment_steps, g0=poses[-1]
                     ),
                     0.25 * gait.period,
                 )

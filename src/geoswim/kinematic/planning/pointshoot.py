@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -186,7 +186,12 @@ def point_and_shoot(
 ) -> PointShootResult:
     """Reach ``target`` [m] within ``tolerance`` body lengths from ``g0`` (identity)."""
     return follow_waypoints(
-        library, [target], g0=g0, tolerance=tolerance, max_cycles=max_cycles, max_legs=max_legs
+        library,
+        cast(ArrayLike, [target]),
+        g0=g0,
+        tolerance=tolerance,
+        max_cycles=max_cycles,
+        max_legs=max_legs,
     )
 
 

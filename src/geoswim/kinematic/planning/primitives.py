@@ -151,7 +151,7 @@ def default_library(
 
 
 def _ellipse(p: ArrayLike) -> FourierGait:
-    c1, c2, r1, r2, ang = (float(v) for v in p)
+    c1, c2, r1, r2, ang = (float(v) for v in np.asarray(p))
     return ellipse((c1, c2), (r1, r2), angle=ang, name="candidate")
 
 
@@ -237,7 +237,7 @@ def calibrate(
         coords={"primitive": names, "scale": scales, "component": list(TWIST_LABELS)},
         attrs={
             "swimmer": library.chain.name,
-            "home_shape": library.home.tolist(),
+            "home_shape": library.home_shape.tolist(),
             "steps_per_cycle": library.steps_per_cycle,
         },
     )
