@@ -100,8 +100,13 @@ class LieGroup(Protocol):
     """What :mod:`geoswim.kinematic.simulate` and :mod:`geoswim.kinematic.geometry` need of a
     matrix group."""
 
-    dim: int
-    matrix_size: int
+    @property
+    def dim(self) -> int:
+        """Dimension of the group (the number of algebra coordinates)."""
+
+    @property
+    def matrix_size(self) -> int:
+        """Size of the square matrices that represent its elements."""
 
     def hat(self, xi: ArrayLike) -> Array:
         """The Lie-algebra matrix of the coordinates ``xi``."""

@@ -477,7 +477,7 @@ def swimmer3d(
 SWIMMERS = {"purcell": purcell, "swimmer3d": swimmer3d}
 
 
-def get_swimmer(name: str, **kwargs) -> LinkChain:
+def get_swimmer(name: str, **kwargs: Any) -> LinkChain:
     """A preset by name (``purcell``, ``swimmer3d``), with keyword options."""
     try:
         factory = SWIMMERS[name]

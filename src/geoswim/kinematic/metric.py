@@ -34,6 +34,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -68,7 +69,7 @@ DIRECTIONS = {
 }
 
 
-def _reduced(chain: LinkChain, alpha: ArrayLike):
+def _reduced(chain: LinkChain, alpha: ArrayLike) -> tuple[Array, Array, Array, Array]:
     """Recursive terms restricted to the group's components (planar: vx, vy, wz)."""
     terms = chain_terms(chain, alpha)
     if not chain.planar:
@@ -219,11 +220,11 @@ class GaitEvaluation:
         rot = self.direction is not None and self.direction.startswith("theta")
         return d, self.efficiency if rot else self.efficiency * f
 
-    def summary(self) -> dict:
+    def summary(self) -> dict[str, Any]:
         """The CLI's JSON fields: the unit-free names in the chosen ``length_unit``, and the
         same quantities in both units under names that carry the unit
         (``displacement_per_cycle_link_length``, ``..._total_length``, ``efficiency_...``)."""
-        out: dict = {
+        out: dict[str, Any] = {
             "components": list(self.components),
             "displacement_per_cycle": self.displacement_per_cycle,
             "path_length": self.path_length,

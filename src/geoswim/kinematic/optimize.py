@@ -53,7 +53,7 @@ import math
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any, Literal, cast, overload
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -62,7 +62,7 @@ from scipy.optimize import minimize
 from threadpoolctl import threadpool_limits
 
 from geoswim.core.errors import GeoswimError
-from geoswim.core.lie import SE2, SE3, SO3
+from geoswim.core.lie import SE2, SE3, SO3, LieGroup
 from geoswim.core.units import LengthUnit, length_scale
 from geoswim.core.validate import choice, integer, positive
 from geoswim.gaits import FourierGait, Gait
@@ -70,6 +70,9 @@ from geoswim.kinematic.bodies import LinkChain, segment_closest_parameters
 from geoswim.kinematic.connection import local_connection
 from geoswim.kinematic.metric import GaitEvaluation
 from geoswim.kinematic.simulate import GAUSS_NODES
+
+if TYPE_CHECKING:
+    from geoswim.gaits import SplineGait
 
 __all__ = [
     "CLEARANCE",
@@ -150,14 +153,14 @@ def _product(E: Array) -> Array:
     return E[..., 0, :, :]
 
 
-def _omega(group, xi: Array, h: float) -> Array:
+def _omega(group: LieGroup, xi: Array, h: float) -> Array:
     """Fourth-order Magnus exponents ``Omega_n = h/2 (xi_1 + xi_2) + sqrt(3)/12 h^2
     [xi_1, xi_2]`` from twists at the two Gauss nodes, ``xi`` (n, 2, dim) -> (n, dim)."""
     x1, x2 = xi[:, 0], xi[:, 1]
     return h / 2 * (x1 + x2) + _SQ3 / 12 * h * h * np.einsum("nij,nj->ni", group.ad(x1), x2)
 
 
-def _dexp_inv_free(group, omega: Array) -> Array:
+def _dexp_inv_free(group: LieGroup, omega: Array) -> Array:
     """``dexp_{-Omega} = sum_k (-ad_Omega)^k / (k+1)!`` (n, dim, dim), summed until the terms
     fall below rounding: ``d exp(Omega)[d Omega] = exp(Omega) hat(dexp_{-Omega} d Omega)``."""
     X = -group.ad(omega)
@@ -171,13 +174,13 @@ def _dexp_inv_free(group, omega: Array) -> Array:
     return out
 
 
-def _net_motion(group, xi: Array, h: float) -> Array:
+def _net_motion(group: LieGroup, xi: Array, h: float) -> Array:
     """``g(T) = prod_n exp(Omega_n)``, the step maps of
     :func:`geoswim.kinematic.simulate.simulate_gait`."""
     return _product(group.exp(_omega(group, xi, h)))
 
 
-def _net_motion_tangent(group, xi: Array, h: float) -> tuple[Array, Array]:
+def _net_motion_tangent(group: LieGroup, xi: Array, h: float) -> tuple[Array, Array]:
     """``g(T)`` and the linear map ``C`` (n, 2, dim, dim) with body-frame tangent
     ``(g^-1 dg)^vee = sum_{n, node} C[n, node] d xi[n, node]``.
 
@@ -247,10 +250,10 @@ class GaitObjective:
     max_rotation: float | None = None
     max_translation: float | None = None
     joint_limits: Array | None = None
-    metric: Callable | None = None
+    metric: Callable[[LinkChain, Array], Array] | None = None
     n_simulations: int = 0
     n_gradients: int = 0
-    _cache: dict = field(default_factory=dict, repr=False)
+    _cache: dict[Any, _Eval] = field(default_factory=dict, repr=False)
 
     def __post_init__(self) -> None:
         T = self.basis.period
@@ -264,7 +267,7 @@ class GaitObjective:
         self._pairs = [
             (i, k) for i in range(self.chain.n_links) for k in range(i + 2, self.chain.n_links)
         ]
-        self._cons_cache: dict = {}
+        self._cons_cache: dict[tuple[Any, ...], Array] = {}
         self._build_constraints()
 
     def set_steps(self, steps: int) -> None:
@@ -326,7 +329,11 @@ class GaitObjective:
         self._cache[key] = ev
         return ev
 
-    def _components(self, g: Array, dg: Array | None = None):
+    @overload
+    def _components(self, g: Array, dg: None = None) -> Array: ...
+    @overload
+    def _components(self, g: Array, dg: Array) -> tuple[Array, Array]: ...
+    def _components(self, g: Array, dg: Array | None = None) -> Array | tuple[Array, Array]:
         L = self._scale
         if self.chain.planar:
             c = np.array([g[0, 2] / L, g[1, 2] / L, math.atan2(g[1, 0], g[0, 0])])
@@ -344,7 +351,7 @@ class GaitObjective:
         dw = delta @ _right_jacobian_inv(w).T
         return c, np.vstack([dg[:, :3, 3].T / L, dw.T])
 
-    def _path(self, alpha: Array, adot: Array, gradient: bool):
+    def _path(self, alpha: Array, adot: Array, gradient: bool) -> tuple[float, Array | None]:
         """Metric path length (Gauss quadrature on the Magnus nodes) and its gradient, with
         ``dM/dalpha`` by the complex step (one batched call for all joints)."""
         nj = self.chain.n_joints
@@ -368,7 +375,11 @@ class GaitObjective:
         return s, ds.reshape(-1)
 
     # objective
-    def value(self, p: Array, gradient: bool = False):
+    @overload
+    def value(self, p: Array, gradient: Literal[False] = False) -> float: ...
+    @overload
+    def value(self, p: Array, gradient: Literal[True]) -> tuple[float, Array]: ...
+    def value(self, p: Array, gradient: bool = False) -> float | tuple[float, Array]:
         """The objective at ``p`` (and its gradient when ``gradient``)."""
         ev = self.evaluate(p, gradient)
         v = ev.comps[self.component]
@@ -421,14 +432,15 @@ class GaitObjective:
         for bound, idx in ((self.max_rotation, rot), (self.max_translation, trans)):
             if bound is not None and idx:
 
-                def fun(p, idx=idx, bound=bound):
+                def fun(p: Array, idx: list[int] = idx, bound: float = bound) -> Array:
                     b = bound * self.leak_scale
                     c = self.evaluate(p, False).comps[idx]
                     return np.array([b - math.sqrt(c @ c + (0.1 * b) ** 2)])
 
-                def jac(p, idx=idx, bound=bound):
+                def jac(p: Array, idx: list[int] = idx, bound: float = bound) -> Array:
                     b = bound * self.leak_scale
                     ev = self.evaluate(p, True)
+                    assert ev.dcomps is not None  # evaluate(p, True) adds the gradients
                     c = ev.comps[idx]
                     return (-(c @ ev.dcomps[idx]) / math.sqrt(c @ c + (0.1 * b) ** 2))[None]
 
@@ -442,18 +454,25 @@ class GaitObjective:
         )
 
     @property
-    def constraints(self) -> list[dict]:
+    def constraints(self) -> list[dict[str, Any]]:
         """SLSQP inequality constraints ``c(p) >= 0`` with their Jacobians: shape validity
         (joint limits, clearance, turning) and the leakage bounds."""
         return self.shape_constraints + self.leak_constraints
 
-    def _family(self, p: Array, family, m: int, gradient: bool) -> Array:
+    def _family(
+        self,
+        p: Array,
+        family: Callable[[Array, int, bool], tuple[Array, Array | None]],
+        m: int,
+        gradient: bool,
+    ) -> Array:
         """A family's sampled values ``c >= 0`` or their Jacobian, cached per point."""
         key = (family.__name__, m, p.tobytes(), gradient)
         hit = self._cons_cache.get(key)
         if hit is None:
             c, J = family(p, m, gradient)
             hit = J if gradient else c
+            assert hit is not None  # a family gives its Jacobian when asked for it
             if len(self._cons_cache) > 512:
                 self._cons_cache.clear()
             self._cons_cache[key] = hit
@@ -462,7 +481,7 @@ class GaitObjective:
     def _sample_shapes(self, p: Array) -> Array:
         return self._Bs @ p.reshape(self.chain.n_joints, self.basis.size).T
 
-    def _joint_family(self, p: Array, m: int, gradient: bool):
+    def _joint_family(self, p: Array, m: int, gradient: bool) -> tuple[Array, Array | None]:
         """Joint ``m // 2`` above its lower limit (even ``m``) or below its upper one [rad]."""
         j, upper = divmod(m, 2)
         nj, nb = self.chain.n_joints, self.basis.size
@@ -475,7 +494,7 @@ class GaitObjective:
         J[:, j] = sign * self._Bs
         return c, J.reshape(a.size, -1)
 
-    def _clearance_family(self, p: Array, m: int, gradient: bool):
+    def _clearance_family(self, p: Array, m: int, gradient: bool) -> tuple[Array, Array | None]:
         """Distance of the ``m``-th pair of non-adjacent links over ``CLEARANCE`` times the
         shortest link, minus one.  The derivative is the distance's at the fixed closest-point
         parameters (envelope theorem), by the complex step in each joint."""
@@ -485,7 +504,7 @@ class GaitObjective:
         start, end = self.chain.link_segments(alpha)
         s, t = segment_closest_parameters(start[:, i], end[:, i], start[:, k], end[:, k])
 
-        def dist(start, end):
+        def dist(start: Array, end: Array) -> Array:
             diff = start[..., i, :] + s[:, None] * (end[..., i, :] - start[..., i, :])
             diff = diff - start[..., k, :] - t[:, None] * (end[..., k, :] - start[..., k, :])
             return np.sqrt(np.sum(diff * diff, -1))
@@ -498,7 +517,7 @@ class GaitObjective:
         dd = dist(*self.chain.link_segments(a)).imag.T / (_H * scale)  # (S, nj)
         return c, (dd[:, :, None] * self._Bs[:, None, :]).reshape(S, -1)
 
-    def _turning_family(self, p: Array, m: int, gradient: bool):
+    def _turning_family(self, p: Array, m: int, gradient: bool) -> tuple[Array, Array | None]:
         """Once-around constraint of neighbouring joints ``j, j+1`` (``j = m // 2``): the
         projected loop turns about its mean shape in one sense (``orientation``) at a rate
         ``phi_dot = cross / r^2`` with ``cross = sigma (u_j v_{j+1} - u_{j+1} v_j)`` and
@@ -554,7 +573,7 @@ class GaitObjective:
         return max(0.0, *(-float(np.min(c["fun"](p))) for c in self.shape_constraints))
 
     # gaits
-    def gait(self, p: Array, name: str = "optimal"):
+    def gait(self, p: Array, name: str = "optimal") -> FourierGait | SplineGait:
         """The gait with parameters ``p``."""
         P = p.reshape(self.chain.n_joints, self.basis.size)
         K = self.basis.order
@@ -564,12 +583,12 @@ class GaitObjective:
 
         return SplineGait(P.T, self.basis.period, name=name)
 
-    def params_of(self, gait) -> Array:
+    def params_of(self, gait: Gait) -> Array:
         """Least-squares projection of any gait onto the basis (exact for gaits inside it)."""
         m = 8 * self.basis.size
         t = gait.period * np.arange(m) / m
         B, _ = _Basis(self.basis.kind, self.basis.order, gait.period)(t)
-        P, *_ = np.linalg.lstsq(B, gait.alpha(t), rcond=None)
+        P = cast(Array, np.linalg.lstsq(B, gait.alpha(t), rcond=None)[0])
         return P.T.reshape(-1)
 
 
@@ -587,16 +606,16 @@ class GaitOptimum:
     value: float
     objective: str
     direction: str
-    history: list[dict]
+    history: list[dict[str, Any]]
     n_simulations: int
     n_gradients: int
     cancelled: bool
     seconds: float
     leakage_rotation: float
     leakage_translation: float
-    starts: list[dict] = field(default_factory=list)
+    starts: list[dict[str, Any]] = field(default_factory=list)
 
-    def summary(self) -> dict:
+    def summary(self) -> dict[str, Any]:
         """The evaluation's fields plus the optimiser's."""
         out = dict(self.evaluation.summary())
         out.update(
@@ -665,7 +684,9 @@ def _resolve_direction(chain: LinkChain, direction: str) -> int:
     return opts.index(choice("direction", direction, opts))
 
 
-def _limits(chain: LinkChain, joint_limits) -> Array | None:
+def _limits(
+    chain: LinkChain, joint_limits: Sequence[Sequence[float]] | ArrayLike | None
+) -> Array | None:
     if joint_limits is None:
         return None
     lim = np.asarray(joint_limits, dtype=float)
@@ -690,7 +711,7 @@ def optimize_gait(
     basis: str = "fourier",
     starts: int = 8,
     seed: int = 0,
-    initial=None,
+    initial: Gait | None = None,
     max_rotation: float | None = None,
     max_translation: float | None = None,
     joint_limits: Sequence[Sequence[float]] | ArrayLike | None = None,
@@ -748,9 +769,9 @@ def optimize_gait(
     cons = problem.constraints
     rng = np.random.default_rng(seed)
     t0 = time.perf_counter()
-    history: list[dict] = []
-    runs: list[dict] = []
-    best: dict = {"value": -math.inf, "p": None}
+    history: list[dict[str, Any]] = []
+    runs: list[dict[str, Any]] = []
+    best: dict[str, Any] = {"value": -math.inf, "p": None}
     cancelled = False
     tol = 1e-7
 
@@ -781,7 +802,7 @@ def optimize_gait(
         consider(p0, float(problem.value(p0)))
         it = [0]
 
-        def cb(xk: Array, k=k, it=it) -> None:
+        def cb(xk: Array, k: int = k, it: list[int] = it) -> None:
             it[0] += 1
             v = float(problem.value(xk))
             history.append({"start": k, "iteration": it[0], "value": v})

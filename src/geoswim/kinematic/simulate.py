@@ -24,7 +24,7 @@ from numpy.typing import ArrayLike, NDArray
 from geoswim.core import budget
 from geoswim.core.errors import GeoswimError
 from geoswim.core.jsonio import to_jsonable
-from geoswim.core.lie import SE2, SE3, SO3
+from geoswim.core.lie import SE2, SE3, SO3, LieGroup
 from geoswim.core.results import displacement_fields
 from geoswim.core.units import length_scale, unit_suffix
 from geoswim.core.validate import finite, integer, positive
@@ -49,7 +49,7 @@ GAUSS_NODES = np.array([0.5 - _SQ3 / 6, 0.5 + _SQ3 / 6])
 _CHUNK = 4096
 
 
-def magnus_steps(group, xi: Array, h: float | Array) -> Array:
+def magnus_steps(group: LieGroup, xi: Array, h: float | Array) -> Array:
     """Fourth-order Magnus step maps ``exp(Omega_n)`` from body twists at the two Gauss nodes
     of each step, ``xi`` of shape (n, 2, dim):
     ``Omega = h/2 (X_1 + X_2) + sqrt(3)/12 h^2 [X_1, X_2]`` (right multiplication)."""

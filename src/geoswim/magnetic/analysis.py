@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import TypedDict
+from typing import Any, TypedDict
 
 import numpy as np
 import xarray as xr
@@ -118,7 +118,7 @@ def make_input(kind: str, amplitude: float, frequency: float) -> Harmonic:
     raise GeoswimError(f"input must be one of {INPUTS}, got {kind!r}")
 
 
-def steady_start(cycles: ArrayLike, transient: ArrayLike = 0.5) -> NDArray:
+def steady_start(cycles: ArrayLike, transient: ArrayLike = 0.5) -> Array:
     """Index ``c0 = min(floor(transient C), C - 1)`` of the first cycle boundary kept when
     the first ``transient`` fraction of ``C`` cycles is discarded (elementwise)."""
     C = np.asarray(cycles, dtype=float)
@@ -310,7 +310,7 @@ class LimitCycle:
     """
 
     fixed_point: Array
-    multipliers: Array
+    multipliers: NDArray[np.inexact[Any]]  # real or complex, as np.linalg.eigvals gives them
     jacobian: Array
     displacement_per_cycle: Array
     residual: float
@@ -364,7 +364,7 @@ def limit_cycle(
         th = poincare_map(chain, field, th, periods=settle_cycles)
     E = np.eye(N) * fd_step
 
-    def jac_and_value(th):
+    def jac_and_value(th: Array) -> tuple[Array, Array]:
         pts = np.concatenate([th[None], th + E, th - E])
         out = poincare_map(chain, field, pts)
         return (out[1 : N + 1] - out[N + 1 :]).T / (2 * fd_step), out[0]
@@ -404,7 +404,7 @@ def floquet_vs_ratio(
     m1: float = 0.5,
     kappa: float = 0.0,
     amplitude: float = 1.0,
-    **chain_kwargs,
+    **chain_kwargs: Any,
 ) -> xr.Dataset:
     """Floquet multipliers of the two-link ``u_trans`` limit cycle against ``m2 / m1``.
 

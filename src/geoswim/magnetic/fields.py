@@ -18,6 +18,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -324,7 +325,7 @@ class LinearGradientField:
         return np.broadcast_to(np.asarray(self.gradient_matrix), (*x.shape[:-1], 2, 2))
 
 
-def as_field(u: UniformField | Callable | Sequence[float]) -> UniformField:
+def as_field(u: UniformField | Callable[..., Any] | Sequence[float]) -> UniformField:
     """Coerce a field, a callable or a constant pair to a :class:`UniformField`."""
     if isinstance(u, UniformField):
         return u

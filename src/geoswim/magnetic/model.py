@@ -170,7 +170,7 @@ class MagneticChain:
     field_scale: float = TABLE_4_1["field"]
     length_scale: float | None = None
     cargo: Cargo | None = None
-    _arrays: dict = field(init=False, repr=False, compare=False)
+    _arrays: dict[str, tuple[float, ...]] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         mt = np.atleast_1d(np.asarray(self.m_t, dtype=float))

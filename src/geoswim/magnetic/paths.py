@@ -52,7 +52,7 @@ class PathResult:
 
     trajectory: MagneticTrajectory
     reference: Array
-    errors: dict
+    errors: dict[str, float]
 
     def plot(self, *, ax: Any = None, **style: Any) -> PlotResult:
         """Head path against the reference path, in units of L; ``style`` goes to the head
@@ -79,7 +79,7 @@ def centre(chain: MagneticChain, states: ArrayLike) -> Array:
     return np.sum(mids * nd.ell[:, None], axis=-2) / nd.ell.sum()
 
 
-def _errors(head_L: Array, ref: Array) -> dict:
+def _errors(head_L: Array, ref: Array) -> dict[str, float]:
     d = polyline_distance(head_L, ref)
     return {
         "max": float(d.max()),
@@ -88,7 +88,7 @@ def _errors(head_L: Array, ref: Array) -> dict:
     }
 
 
-def _v0(chain, B0, f):
+def _v0(chain: MagneticChain, B0: float, f: float) -> Array:
     d, _ = displacement_per_cycle(chain, u_trans(B0, f), cycles=60)
     if np.hypot(*d) == 0:
         raise GeoswimError("this swimmer does not translate under u_trans; no path possible")
@@ -130,7 +130,7 @@ def swim_circle(
     frequency: float = 7.6,
     amplitude: float = 1.0,
     revolutions: float = 1.0,
-) -> dict:
+) -> dict[str, Any]:
     """``u_circle`` (Eq. 4.10) with ``w_slow = w / ratio``: the chain centroid's path over
     ``revolutions`` slow turns, a least-squares swim_circle fitted to it (radius [L], residual) and
     the radius ``v0 / w_slow`` a swimmer following the field instantly would trace."""

@@ -11,9 +11,9 @@ SciPy (``"scipy-RK45"``, ``"scipy-DOP853"``) for user callables and spatially va
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -37,6 +37,9 @@ if TYPE_CHECKING:
 __all__ = ["MagneticBatch", "MagneticTrajectory", "simulate_magnetic", "simulate_magnetic_batch"]
 
 Array = NDArray[np.float64]
+#: What the simulators take as a field: a uniform field, a callable ``t -> (Bx, By)`` or a
+#: constant pair (:func:`~.fields.as_field`).
+FieldLike = UniformField | Callable[..., Any] | Sequence[float]
 COMPILED = ("DP5", "DP8")
 SCIPY = {"scipy-RK45": "RK45", "scipy-DOP853": "DOP853"}
 
@@ -242,7 +245,7 @@ def _times(t_eval: ArrayLike) -> Array:
 
 def simulate_magnetic(
     chain: MagneticChain,
-    field,
+    field: FieldLike | LinearGradientField,
     t_eval: ArrayLike,
     *,
     q0: ArrayLike | None = None,
@@ -321,7 +324,7 @@ class _ScaledField(UniformField):
 
 def simulate_magnetic_batch(
     chains: MagneticChain | Sequence[MagneticChain],
-    fields,
+    fields: UniformField | Sequence[UniformField],
     t_eval: ArrayLike,
     *,
     q0: ArrayLike | None = None,
@@ -339,7 +342,7 @@ def simulate_magnetic_batch(
     if method not in COMPILED:
         raise GeoswimError(f"simulate_magnetic_batch runs the compiled methods {COMPILED}")
     chains = [chains] if isinstance(chains, MagneticChain) else list(chains)
-    fields = [fields] if not isinstance(fields, (list, tuple)) else list(fields)
+    fields = [cast(UniformField, fields)] if not isinstance(fields, (list, tuple)) else list(fields)
     q0a = None if q0 is None else np.asarray(q0, dtype=float)
     tb_ = np.asarray(t_eval, dtype=float)
     Bn = max(

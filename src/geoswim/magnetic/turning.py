@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 import xarray as xr
@@ -57,7 +58,7 @@ def turning_time(chain: MagneticChain, theta_star: float = DEFAULT_TARGET) -> fl
 
 
 def turning_time_curve(
-    magnetizations: ArrayLike, theta_star: float = DEFAULT_TARGET, **chain_kwargs
+    magnetizations: ArrayLike, theta_star: float = DEFAULT_TARGET, **chain_kwargs: Any
 ) -> xr.Dataset:
     """``T_turn`` against the magnetisation ``h`` [A/m] (Fig. 4.13)."""
     h = np.asarray(magnetizations, dtype=float).reshape(-1)

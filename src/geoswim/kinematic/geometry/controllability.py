@@ -39,7 +39,7 @@ one by more than ``rtol`` (too coarse to resolve ``A``).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import cast
+from typing import Any, cast
 
 import numpy as np
 import xarray as xr
@@ -178,7 +178,7 @@ class ControllabilityResult:
         """The smallest singular value over the shape grid."""
         return self.dataset["sigma_min"]
 
-    def summary(self) -> dict:
+    def summary(self) -> dict[str, Any]:
         """``sigma_min`` (minimum over the grid), ``argmin`` ``[a1, a2]``, ``median``."""
         s = self.sigma_min.values
         i, j = np.unravel_index(np.argmin(s), s.shape)
@@ -188,7 +188,7 @@ class ControllabilityResult:
             "median": float(np.median(s)),
         }
 
-    def zero_set(self) -> dict:
+    def zero_set(self) -> dict[str, Any]:
         """Where ``C`` is singular: ``det C`` changes sign across grid neighbours on curves
         (``sigma_min = 0`` on them).  Returns the fraction of grid edges crossing the zero
         set, a sample of midpoints of such edges, and the fraction of ``D`` with ``sigma_min

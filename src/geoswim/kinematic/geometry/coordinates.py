@@ -38,6 +38,7 @@ from geoswim.core.lie import SE2
 from geoswim.gaits import FourierGait
 from geoswim.kinematic.bodies import LinkChain
 from geoswim.kinematic.connection import local_connection
+from geoswim.kinematic.geometry.curvature import Domain
 from geoswim.kinematic.simulate import simulate_gait
 
 __all__ = ["OptimalCoordinates", "optimal_coordinates"]
@@ -122,7 +123,7 @@ class OptimalCoordinates:
 
 
 def optimal_coordinates(
-    chain: LinkChain, n: int = 81, *, domain=((-2.5, 2.5), (-2.5, 2.5))
+    chain: LinkChain, n: int = 81, *, domain: Domain = ((-2.5, 2.5), (-2.5, 2.5))
 ) -> OptimalCoordinates:
     """Minimum-perturbation coordinates of a planar two-joint chain on the box ``domain``
     (node grid ``n`` x ``n``, ``n`` odd so that the centre is a node)."""
@@ -150,6 +151,4 @@ def optimal_coordinates(
     b = np.zeros((n * n, 3))
     for k in range(3):
         b[keep, k] = spsolve(N, Gk.T @ np.concatenate([e1[:, k], e2[:, k]]))
-    return OptimalCoordinates(
-        chain, a1, a2, b.reshape(n, n, 3), (tuple(domain[0]), tuple(domain[1]))
-    )
+    return OptimalCoordinates(chain, a1, a2, b.reshape(n, n, 3), ((l1, u1), (l2, u2)))

@@ -42,7 +42,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from geoswim.core import budget
 from geoswim.core.errors import GeoswimError
-from geoswim.core.lie import SE2, SE3
+from geoswim.core.lie import SE2, SE3, LieGroup
 from geoswim.kinematic.bodies import LinkChain, Mask
 from geoswim.kinematic.connection import connection_derivative, local_connection, row_labels
 
@@ -65,6 +65,8 @@ __all__ = [
 ]
 
 Array = NDArray[np.float64]
+#: A rectangle of shapes ``((lo_1, hi_1), (lo_2, hi_2))`` [rad].
+Domain = tuple[tuple[float, float], tuple[float, float]]
 
 #: The curvature forms: ``curl`` (Eq. 3.18) and ``lie`` (``curl A - [A1, A2]``).
 FORMS = ("curl", "lie")
@@ -76,7 +78,7 @@ CONVENTION = (
 )
 
 
-def group_of(chain: LinkChain):
+def group_of(chain: LinkChain) -> LieGroup:
     """The chain's position group: SE(2) for planar chains, SE(3) otherwise."""
     return SE2 if chain.planar else SE3
 
@@ -164,7 +166,7 @@ def curvature_components(
     return F[..., j, k]
 
 
-def default_domain(chain: LinkChain) -> tuple[tuple[float, float], tuple[float, float]]:
+def default_domain(chain: LinkChain) -> Domain:
     """The shape rectangle ``offset_j +- pi`` of each joint: for the 3D swimmer the thesis's
     ``D = (0, 2 pi) x (-pi, pi)``, for Purcell ``(-pi, pi)^2``.  One full period of ``A`` in
     each variable (its edges are the folded shapes)."""
@@ -173,7 +175,7 @@ def default_domain(chain: LinkChain) -> tuple[tuple[float, float], tuple[float, 
     return ((o[0] - math.pi, o[0] + math.pi), (o[1] - math.pi, o[1] + math.pi))
 
 
-def shape_grid(domain, n: int) -> tuple[Array, Array]:
+def shape_grid(domain: Domain, n: int) -> tuple[Array, Array]:
     """Cell-centred grid of ``n`` x ``n`` points on an open rectangle ``domain``:
     ``alpha = lo + (k + 1/2) (hi - lo) / n``, so no point sits on the (folded) edges."""
     if isinstance(n, bool) or not isinstance(n, int | np.integer) or n < 2:
@@ -200,7 +202,12 @@ def valid_shapes(chain: LinkChain, alpha: ArrayLike) -> Mask:
 
 
 def curvature_grid(
-    chain: LinkChain, n: int = 61, *, domain=None, form: str = "lie", mask_invalid: bool = True
+    chain: LinkChain,
+    n: int = 61,
+    *,
+    domain: Domain | None = None,
+    form: str = "lie",
+    mask_invalid: bool = True,
 ) -> xr.Dataset:
     """Curvature over an ``n`` x ``n`` cell-centred shape grid.
 

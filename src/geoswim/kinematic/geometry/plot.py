@@ -39,7 +39,7 @@ def _grid(n_panels: int, ax: Any = None, ncols: int = 3) -> tuple[Any, tuple[Any
     return fig, tuple(axes.flat[:n_panels])
 
 
-def _overlay(ax, gaits: Sequence[FourierGait]) -> None:
+def _overlay(ax: Any, gaits: Sequence[FourierGait]) -> None:
     for g in gaits:
         loop = g.sample(400)
         ax.plot(loop[:, 0], loop[:, 1], "k-", lw=1.6)
@@ -57,7 +57,7 @@ def plot_curvature(
     ax: Any = None,
     var: str = "curvature",
     gaits: Sequence[FourierGait] = (),
-    errors: dict | None = None,
+    errors: dict[str, Any] | None = None,
     **style: Any,
 ) -> PlotResult:
     """Heat map per group component of ``ds[var]`` (``curvature``, ``curl_A`` or ``bracket``)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from scipy.spatial.transform import Rotation
 
@@ -20,7 +22,7 @@ def evaluate(
     seed: int = 2024,
     distance: tuple[float, float] = (5.0, 30.0),
     library: PrimitiveLibrary | None = None,
-) -> dict:
+) -> dict[str, Any]:
     """Point-and-shoot to ``n_targets`` targets ``distance`` body lengths away in uniformly
     random directions, and reorientation to ``n_attitudes`` uniformly random attitudes, from
     the identity; returns per-run errors and cycles and their median/max."""
@@ -39,7 +41,7 @@ def evaluate(
         att_err.append(ro.final_attitude_error_deg)
         att_cyc.append(ro.total_cycles)
 
-    def stats(x):
+    def stats(x: list[float]) -> dict[str, float]:
         return {"median": float(np.median(x)), "max": float(np.max(x))} if x else {}
 
     return {

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -48,7 +49,7 @@ class PlanStep:
     cycles: float
     scale: float = 1.0
 
-    def as_dict(self) -> dict:
+    def as_dict(self) -> dict[str, Any]:
         """The step as plain JSON: primitive name, cycles and scale."""
         return {"primitive": self.primitive, "cycles": self.cycles, "scale": self.scale}
 
@@ -133,7 +134,7 @@ class PrimitiveLibrary:
     translation: str = "translation"
     roll: str = "rotate-y"
     tilts: tuple[str, str] = ("rotate-x-ellipse", "rotate-z-ellipse")
-    _cache: dict = field(default_factory=dict, repr=False)
+    _cache: dict[Any, Any] = field(default_factory=dict, repr=False)
 
     def __post_init__(self) -> None:
         self.home = (

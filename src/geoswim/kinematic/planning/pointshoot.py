@@ -108,7 +108,7 @@ class PointShootResult:
         """Gait cycles of the whole plan."""
         return float(sum(s.cycles for s in self.plan))
 
-    def as_dict(self) -> dict:
+    def as_dict(self) -> dict[str, Any]:
         """The CLI's JSON (positions in body lengths)."""
         L = self.execution.chain.body_length
         return {

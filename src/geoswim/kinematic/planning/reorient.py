@@ -126,7 +126,7 @@ class ReorientResult:
         """Gait cycles of the whole plan."""
         return float(sum(s.cycles for s in self.plan))
 
-    def as_dict(self) -> dict:
+    def as_dict(self) -> dict[str, Any]:
         """The CLI's JSON: the plan and the final attitude error [deg]."""
         return {
             "plan": [s.as_dict() for s in self.plan],

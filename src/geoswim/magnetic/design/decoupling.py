@@ -41,6 +41,7 @@ whenever the cone stays away from the singular set.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 import xarray as xr
@@ -104,7 +105,7 @@ def singular_distance(nd: NondimChain, theta: ArrayLike) -> Array:
     return np.minimum(d, math.pi - d)
 
 
-def split(nd: NondimChain, theta: ArrayLike) -> tuple[NDArray, NDArray]:
+def split(nd: NondimChain, theta: ArrayLike) -> tuple[NDArray[Any], NDArray[Any]]:
     """``P(theta)`` and ``H(theta)`` (each ``(..., 2, 2)``, Eq. 4.19-4.20), complex-safe."""
     _check_two_link(nd)
     G = dyn.angle_affine(nd, np.asarray(theta))[1]
@@ -116,7 +117,7 @@ def det_H(nd: NondimChain, theta: ArrayLike) -> Array:
     return np.linalg.det(split(nd, np.asarray(theta, dtype=float))[1])
 
 
-def J_matrix(nd: NondimChain, theta: ArrayLike) -> NDArray:
+def J_matrix(nd: NondimChain, theta: ArrayLike) -> NDArray[Any]:
     """``J = P H^-1`` (Eq. 4.21c), ``(..., 2, 2)``: rows ``x, y``, columns ``theta1, theta2``."""
     P, H = split(nd, theta)
     return np.swapaxes(np.linalg.solve(np.swapaxes(H, -1, -2), np.swapaxes(P, -1, -2)), -1, -2)

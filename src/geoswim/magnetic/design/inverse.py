@@ -21,7 +21,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import minimize
 
 from geoswim.core.errors import GeoswimError
@@ -54,7 +54,7 @@ class InverseDesign:
         """``max_t |u(t)|`` [T]."""
         return float(np.max(np.hypot(self.u[:, 0], self.u[:, 1])))
 
-    def field(self, t) -> Array:
+    def field(self, t: ArrayLike) -> Array:
         """``u(t)`` [T] at any times (Eq. 4.24 evaluated pointwise)."""
         return _field(self.chain, self.gait, np.asarray(t, dtype=float))
 
@@ -144,7 +144,7 @@ def optimise_loop(
     max_field: float = 1.0,
     margin: float = 0.3,
     order: int = 1,
-    centre=(5 * math.pi / 4, 3 * math.pi / 4),
+    centre: tuple[float, float] = (5 * math.pi / 4, 3 * math.pi / 4),
     samples: int = 128,
     seed: int = 0,
     starts: int = 3,
@@ -157,7 +157,7 @@ def optimise_loop(
     t = np.arange(samples) / samples * period
     n = 2 + 4 * order
 
-    def gait(z):
+    def gait(z: Array) -> FourierGait:
         return FourierGait(
             z[:2],
             z[2 : 2 + 2 * order].reshape(2, order),
@@ -165,12 +165,12 @@ def optimise_loop(
             period,
         )
 
-    def disp(z):
+    def disp(z: Array) -> Array:
         g = gait(z)
         th = g.alpha(t)
         return np.einsum("mrk,mk->r", J_matrix(nd, th).real, g.alpha_dot(t)) * period / samples
 
-    def cons(z):
+    def cons(z: Array) -> Array:
         g = gait(z)
         th = g.alpha(t)
         _, H = split(nd, th)

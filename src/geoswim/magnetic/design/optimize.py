@@ -17,10 +17,11 @@ from __future__ import annotations
 import itertools
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import xarray as xr
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import minimize
 
 from geoswim.core.errors import GeoswimError
@@ -38,6 +39,8 @@ __all__ = [
 
 #: The two-link swimmer's best frequency 7.6 Hz (Sec. 4.3.1) in units of ``1/T_m`` (0.1 s).
 DEFAULT_OMEGA = 2 * math.pi * 7.6 * 0.1
+
+Array = NDArray[np.float64]
 
 
 def chain(ratios: ArrayLike, kappa: float = 0.0) -> NondimChain:
@@ -76,7 +79,7 @@ class Optimum:
     omega: float
     eps: float
 
-    def as_dict(self) -> dict:
+    def as_dict(self) -> dict[str, Any]:
         """The CLI's JSON: ``gamma``, ``beta`` (``None`` for two links), displacement, method."""
         r = self.ratios
         return {
@@ -105,7 +108,9 @@ def asymptotic_optimum(
     lo, hi = bounds
     _check(omega, eps, lo, hi)
 
-    def neg(r):  # the eps-free coefficient S_x T, of order one, keeps the tolerances sane
+    def neg(
+        r: Array,
+    ) -> float:  # the eps-free coefficient S_x T, of order one, keeps the tolerances sane
         return -expand(chain(r)).displacement_per_cycle(omega, printed=printed)[0]
 
     best = None

@@ -177,10 +177,10 @@ def expand(
     th0 = equilibrium(nd, u0, theta0)
     N = nd.n_links
 
-    def rates(t):
+    def rates(t: Array) -> Array:
         return dyn.angle_rates(nd, t, u0)
 
-    def gdir(t):
+    def gdir(t: Array) -> Array:
         return dyn.angle_affine(nd, t)[1] @ e
 
     Fk = complex_step_jacobian(rates, th0)  # (N+2, N)

@@ -11,6 +11,7 @@ from typing import Any
 
 import numpy as np
 import xarray as xr
+from numpy.typing import ArrayLike, NDArray
 
 from geoswim.core.plotting import PlotResult, axes_for
 
@@ -35,7 +36,7 @@ def plot_frequency(
     return PlotResult(fig, (ax,), (asym, sim))
 
 
-def _edges(c) -> np.ndarray:
+def _edges(c: ArrayLike) -> NDArray[np.float64]:
     """Cell edges around positive, increasing centres ``c``: geometric midpoints (log axes)."""
     c = np.asarray(c, dtype=float)
     if c.size == 1:
@@ -80,7 +81,7 @@ def plot_curl(
     ds: xr.Dataset,
     *,
     ax: Any = None,
-    loops: dict | None = None,
+    loops: dict[str, tuple[NDArray[np.float64], str]] | None = None,
     singular: float | None = None,
     singular_label: str = r"$H$ singular: $\theta_1-\theta_2=k\pi$",
     **style: Any,
