@@ -121,3 +121,34 @@ def test_real_report_page_fits_and_every_image_loads(report, browser, width):
     pngs = sum(f.endswith(".png") for r in summary["items"].values() for f in r["files"])
     assert res["images"] == pngs
     assert sum(res["counts"].values()) == len(summary["items"]) + len(summary["missing"])
+
+
+def test_each_staged_item_data_file_reopens_with_the_page_values(report):
+    """Every item's ``.nc`` reopens with xarray; for a few items, the numbers on the page are
+    the ones that file holds (recomputed from it here, independently of the item's code)."""
+    import numpy as np
+    import xarray as xr
+
+    from geoswim.report.stages import data_file
+
+    out, summary, _, _, _ = report
+    opened = {}
+    for name, r in summary["items"].items():
+        nc = data_file(name)
+        if nc not in r["files"]:
+            continue
+        with xr.open_dataset(out / nc, engine="h5netcdf") as ds:
+            opened[name] = ds.load()
+        assert opened[name].data_vars, name
+    assert {"fig3.2", "fig3.5"} <= set(opened)
+    s = opened["fig3.2"]["sigma_min"].values
+    assert summary["items"]["fig3.2"]["data"]["sigma_min"] == float(s.min())
+    assert f"min sigma_min = {s.min():.2e}" in summary["items"]["fig3.2"]["geoswim"]
+    bl = opened["fig3.5"]["displacement_body_lengths"]
+    fig35 = summary["items"]["fig3.5"]
+    assert fig35["data"]["rft"]["displacement_body_lengths"] == float(bl.sel(drag="rft"))
+    assert f"{float(bl.sel(drag='thesis')):.2f} BL" in fig35["geoswim"]
+    sim = opened["fig3.4"]["net_motion"].sel(prediction="simulated")
+    curl = opened["fig3.4"]["net_motion"].sel(prediction="curl")
+    err = np.abs(curl - sim).max("component").values
+    np.testing.assert_array_equal(summary["items"]["fig3.4"]["data"]["err_curl"], err)

@@ -57,6 +57,7 @@ def report(tmp_path_factory):
             geoswim="simulated side only",
             difference="the experiment is not available",
             verdict="unchecked",
+            check="the robot's measurements are not published",
         )
 
     try:

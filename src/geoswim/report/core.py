@@ -1,4 +1,5 @@
-"""Report machinery: the item registry and the run loop (the page: :mod:`geoswim.report.page`)."""
+"""Report machinery: the item registry and the run loop (the page: :mod:`geoswim.report.page`;
+items are registered in three parts by :func:`geoswim.report.stages.staged_item`)."""
 
 from __future__ import annotations
 
@@ -7,51 +8,74 @@ import time
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
+from typing import Any
 
 from geoswim import __version__
 from geoswim.core.errors import GeoswimError
 from geoswim.core.files import staged_files, write_text_atomic
 from geoswim.core.jsonio import to_jsonable
 from geoswim.core.validate import choice
-from geoswim.report.page import render_page
+from geoswim.report.page import VERDICTS, render_page
 from geoswim.report.titles import THESIS_TITLES
 
-__all__ = ["ITEMS", "MISSING", "ItemResult", "item", "reproduce"]
+__all__ = ["ITEMS", "MISSING", "ItemResult", "item", "register", "reproduce"]
 
 
-@dataclass
+@dataclass(kw_only=True)
 class ItemResult:
-    """What one reproduced item shows beside the thesis."""
+    """What one reproduced item shows beside the thesis.
+
+    ``verdict`` is one of :data:`geoswim.report.page.VERDICTS`: ``"reproduced"`` (geoswim's
+    value meets the thesis's within the tolerance that ``check`` states), ``"differs"`` (it
+    does not; ``explanation`` says why) or ``"unchecked"`` (the thesis gives nothing geoswim
+    can compare with; ``check`` says why).  Anything else is refused.
+    """
 
     thesis: str
     geoswim: str
+    verdict: str = ""
+    check: str = ""
     difference: str = ""
     explanation: str = ""
     files: list[str] = field(default_factory=list)
-    data: dict = field(default_factory=dict)
-    #: "reproduced", "differs" or "unchecked" (see :mod:`geoswim.report.page`); empty: the
-    #: page decides from whether a difference is stated.
-    verdict: str = ""
+    data: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        if not self.verdict:  # legacy single-function items: the page decides
+            return
+        if self.verdict not in VERDICTS:
+            raise GeoswimError(
+                f"report verdict {self.verdict!r} is not one of {', '.join(VERDICTS)}"
+            )
+        if not self.check.strip():
+            raise GeoswimError("a report verdict needs its check (the tolerance, or why none)")
+        if self.verdict == "differs" and not self.explanation.strip():
+            raise GeoswimError("a report item that differs from the thesis needs an explanation")
 
 
-#: name -> (title, function(out_dir, quick) -> ItemResult)
+#: name -> (title, run(out_dir, quick) -> ItemResult)
 ITEMS: dict[str, tuple[str, Callable[[Path, bool], ItemResult]]] = {}
 
 #: Thesis items not reproduced yet: name -> (title, reason).
 MISSING: dict[str, tuple[str, str]] = {}
 
 
-def item(name: str, title: str | None = None):
-    """Register a report item ``fn(out_dir, quick) -> ItemResult``; a thesis item takes its
-    title from :data:`geoswim.report.titles.THESIS_ITEMS` (give ``title`` for others)."""
+def register(name: str, run: Callable[[Path, bool], ItemResult], title: str | None = None) -> None:
+    """Register the report item ``name`` run as ``run(out_dir, quick)``; a thesis item takes
+    its title from :data:`geoswim.report.titles.THESIS_ITEMS` (give ``title`` for others)."""
     if title is None:
         if name not in THESIS_TITLES:
             raise GeoswimError(f"report item {name!r} is not a thesis item: give its title")
         title = THESIS_TITLES[name]
+    ITEMS[name] = (title, run)
+    MISSING.pop(name, None)
 
-    def deco(fn: Callable[[Path, bool], ItemResult]):
-        ITEMS[name] = (title, fn)
-        MISSING.pop(name, None)
+
+def item(name: str, title: str | None = None) -> Callable[[Any], Any]:
+    """Register a single-function report item ``fn(out_dir, quick) -> ItemResult``."""
+
+    def deco(fn: Callable[[Path, bool], ItemResult]) -> Callable[[Path, bool], ItemResult]:
+        register(name, fn, title)
         return fn
 
     return deco
@@ -63,7 +87,7 @@ def reproduce(
     quick: bool = False,
     only: list[str] | None = None,
     progress: Callable[[str], None] = print,
-) -> dict:
+) -> dict[str, Any]:
     """Run every registered item into ``out`` and write ``index.html`` and ``summary.json``."""
     import matplotlib
 
@@ -77,7 +101,7 @@ def reproduce(
     if out.exists() and not out.is_dir():
         raise GeoswimError(f"--out {out} is a file, not a folder for the report")
     out.mkdir(parents=True, exist_ok=True)
-    results: dict[str, dict] = {}
+    results: dict[str, dict[str, Any]] = {}
     order = {n: k for k, (n, _) in enumerate(_items.THESIS_ITEMS)}
     names = sorted(
         (n for n in ITEMS if only is None or n in only), key=lambda n: order.get(n, len(order))

@@ -36,12 +36,13 @@ from geoswim.magnetic.paths import centre, swim_circle, swim_rectangle
 from geoswim.magnetic.plot import plot_trajectory
 from geoswim.magnetic.simulate import MagneticTrajectory
 from geoswim.report.core import ItemResult, item
-from geoswim.report.stages import staged_item
+from geoswim.report.stages import compare, staged_item
 
 #: Sec. 4.3.1's swimmer: m_t = (0.5, 1), no spring, Table 4.1 defaults.
 M_TWO = (0.5, 1.0)
 F_THESIS = 7.6  # Hz, the thesis's operating frequency
 V_THESIS = 0.092  # BL/s, the thesis's average speed at 7.6 Hz (Sec. 4.3.1)
+V_RTOL = 0.1  # tolerance on speeds: within 10 % of the thesis's
 T422 = 18.12  # L in 100 s, Table 4.2 u_trans (1, 2)
 DIAG = "docs/magnetic_thesis_comparison.md"
 BL = "BL = 2L, the length of the two-link chain"
@@ -296,7 +297,10 @@ def verdict_fig4_4(ds: xr.Dataset) -> ItemResult:
     late = tr.angles[len(tr.times) // 2 :]
     mean = late.mean(axis=0)
     mean = np.where(np.abs(mean) < 0.005, 0.0, mean)  # no "-0.00" at the printed 2 decimals
+    verdict, check = compare("v_avg at 7.6 Hz", v / 2, V_THESIS, V_RTOL, "BL/s")
     return ItemResult(
+        verdict=verdict,
+        check=check,
         thesis=(
             "translation along the constant field component (X_w); links stay aligned "
             "with it; v_avg = 0.092 BL/s at 7.6 Hz"

@@ -11,9 +11,11 @@ from geoswim.gaits import get_gait
 from geoswim.kinematic.bodies import swimmer3d
 from geoswim.kinematic.simulate import simulate_gait
 from geoswim.report.core import ItemResult
-from geoswim.report.stages import staged_item
+from geoswim.report.stages import compare, staged_item
 
 DRAGS = ("rft", "thesis")
+THESIS_BL = 13.0  # body lengths after 200 cycles (Eq. 3.21)
+THESIS_RTOL = 0.1  # "about 13": within 10 %
 
 
 def compute_fig3_5(quick: bool) -> xr.Dataset:
@@ -75,7 +77,16 @@ def verdict_fig3_5(ds: xr.Dataset) -> ItemResult:
     """The thesis's 13 body lengths against both drag models."""
     bl = {d: float(ds.displacement_body_lengths.sel(drag=d)) for d in DRAGS}
     direction = {d: np.round(ds.direction.sel(drag=d).values, 3).tolist() for d in DRAGS}
+    verdict, check = compare(
+        "displacement after 200 cycles with the derived RFT drag (geoswim's model)",
+        bl["rft"],
+        THESIS_BL,
+        THESIS_RTOL,
+        "BL",
+    )
     return ItemResult(
+        verdict=verdict,
+        check=check,
         thesis="about 13 body lengths along d = [-0.5, 0.6, -0.62] after 200 cycles",
         geoswim=(
             f"RFT drag (derived, default): {bl['rft']:.2f} BL along {direction['rft']}; "

@@ -101,6 +101,8 @@ def _section(e, name: str, r: dict, out: Path) -> str:
         if f.endswith(".html") and (out / f).is_file()
     ]
     rows = [("thesis", r["thesis"]), ("geoswim", r["geoswim"])]
+    if r.get("check"):
+        rows.append(("check", r["check"]))
     rows.append(("difference", r.get("difference") or "none"))
     if r.get("explanation"):
         rows.append(("explanation", r["explanation"]))

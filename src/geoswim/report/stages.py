@@ -5,31 +5,59 @@ An item registered with :func:`staged_item` is three functions:
 * ``compute(quick) -> xarray.Dataset``: the numbers, labelled, with units in the variables'
   ``attrs``; written as ``<item>.nc`` by xarray's own netCDF writer (atomically, through
   :func:`geoswim.core.files.atomic_path`);
-* ``figures(ds) -> {file name: PlotResult}``: the figures drawn from that Dataset alone;
+* ``figures(ds) -> {file name: PlotResult}``: the figures drawn from that Dataset alone (and,
+  optionally, ``tables(ds) -> {file name: HTML}``: tables the page embeds, made from it by
+  pandas);
 * ``verdict(ds) -> ItemResult``: the thesis's statement beside what the Dataset shows, the
-  difference and its explanation (the files are filled in here).
+  difference, its explanation and the verdict against a stated tolerance (:func:`compare`).
 
-so that every number on the report page can be recomputed from the ``.nc`` file, and a figure
-can be redrawn without recomputing.  Items written as one function ``fn(out, quick)`` keep
-working (:func:`geoswim.report.core.item`).
+The figures and the verdict read the Dataset back from the written ``.nc`` file, so every
+number on the report page is one that file holds, and a figure can be redrawn without
+recomputing.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
 from pathlib import Path
+from typing import Any
 
+import numpy as np
 import xarray as xr
 
-from geoswim.core.files import atomic_path
+from geoswim.core.files import atomic_path, write_text_atomic
 from geoswim.core.plotting import PlotResult
-from geoswim.report.core import ItemResult, item
+from geoswim.report.core import ItemResult, register
 
-__all__ = ["staged_item"]
+__all__ = ["compare", "data_file", "scalar", "staged_item", "table_html"]
 
 
-def _stem(name: str) -> str:
-    return name.replace(".", "_").replace("-", "_")
+def data_file(name: str) -> str:
+    """The file name of the item ``name``'s Dataset (``fig3.6-3.8`` -> ``fig3_6_3_8.nc``)."""
+    return f"{name.replace('.', '_').replace('-', '_')}.nc"
+
+
+def scalar(value: float, units: str, long_name: str = "") -> tuple[tuple[()], float, dict]:
+    """A 0-d Dataset variable ``value`` with its ``units`` (and ``long_name``)."""
+    attrs = {"units": units, **({"long_name": long_name} if long_name else {})}
+    return ((), float(value), attrs)
+
+
+def compare(what: str, value: float, thesis: float, rtol: float, unit: str = "") -> tuple[str, str]:
+    """``(verdict, check)`` for geoswim's ``value`` of ``what`` against the thesis's: reproduced
+    when ``|value - thesis| <= rtol |thesis|``; ``check`` states the tolerance and the miss."""
+    miss = abs(value - thesis) / abs(thesis)
+    u = f" {unit}" if unit else ""
+    check = (
+        f"{what}: |geoswim - thesis| <= {100 * rtol:g} % of the thesis's {thesis:g}{u} "
+        f"(geoswim {value:.4g}{u}, {100 * miss:.3g} % off)"
+    )
+    return ("reproduced" if miss <= rtol else "differs"), check
+
+
+def table_html(df: Any) -> str:
+    """An HTML table of the DataFrame ``df`` as the page embeds it (pandas' writer)."""
+    return str(df.to_html(border=0, float_format=lambda v: f"{v:.4g}", na_rep="-"))
 
 
 def staged_item(
@@ -38,6 +66,7 @@ def staged_item(
     compute: Callable[[bool], xr.Dataset],
     figures: Callable[[xr.Dataset], Mapping[str, PlotResult]],
     verdict: Callable[[xr.Dataset], ItemResult],
+    tables: Callable[[xr.Dataset], Mapping[str, str]] | None = None,
     title: str | None = None,
     dpi: int = 110,
 ) -> Callable[[Path, bool], ItemResult]:
@@ -47,19 +76,29 @@ def staged_item(
     def run(out: Path, quick: bool) -> ItemResult:
         import matplotlib.pyplot as plt
 
-        ds = compute(quick)
-        data_file = f"{_stem(name)}.nc"
-        with atomic_path(out / data_file) as tmp:
-            ds.to_netcdf(tmp, engine="h5netcdf")
+        nc = data_file(name)
+        with atomic_path(out / nc) as tmp:
+            compute(quick).to_netcdf(tmp, engine="h5netcdf")
+        with xr.open_dataset(out / nc, engine="h5netcdf") as saved:
+            ds = saved.load()
         files = []
         for file_name, fig in figures(ds).items():
             fig.save(out / file_name, dpi=dpi)
             plt.close(fig.figure)
             files.append(file_name)
+        for file_name, html in (tables(ds) if tables is not None else {}).items():
+            write_text_atomic(out / file_name, html)
+            files.append(file_name)
         res = verdict(ds)
-        res.files = [*files, data_file, *(f for f in res.files if f not in (*files, data_file))]
+        res.files = [*files, nc, *(f for f in res.files if f not in (*files, nc))]
         return res
 
-    run.__name__ = f"report_{_stem(name)}"
+    run.__name__ = f"report_{data_file(name)[:-3]}"
     run.__doc__ = compute.__doc__
-    return item(name, title)(run)
+    register(name, run, title)
+    return run
+
+
+def as_list(values: Any) -> list[Any]:
+    """``values`` (a DataArray or array) as plain Python numbers for ``ItemResult.data``."""
+    return np.asarray(values).tolist()
