@@ -1,21 +1,18 @@
-"""Report items of the magnetic-design analyses: Fig. 4.7-4.9 and the Sec. 4.4.1 optimum."""
+"""Report items of the magnetic-design analyses: Fig. 4.7-4.9 and the Sec. 4.4.1 optimum, each
+in three parts (:mod:`geoswim.report.stages`)."""
 
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import numpy as np
+import xarray as xr
 
-from geoswim.report.core import ItemResult, item
+from geoswim.core.plotting import PlotResult
+from geoswim.report.core import ItemResult
+from geoswim.report.stages import compare, scalar, staged_item
 
-
-def _save(fig, out: Path, name: str) -> str:
-    import matplotlib.pyplot as plt
-
-    fig.savefig(out / name, dpi=100, bbox_inches="tight")
-    plt.close(fig)
-    return name
+FIG4_7_EPS = 0.1
 
 
 def _signed_area(theta: np.ndarray) -> float:
@@ -25,27 +22,41 @@ def _signed_area(theta: np.ndarray) -> float:
     return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
 
 
-@item("fig4.7")
-def fig4_7(out: Path, quick: bool) -> ItemResult:
+def compute_fig4_7(quick: bool) -> xr.Dataset:
+    """Displacement per cycle of the three-link swimmer (gamma = 2, beta = 3) against
+    frequency: the second-order asymptotics (corrected Eq. 4.17) and the full simulation."""
     from geoswim.magnetic.design.perturbation import expand, simulate_cycles, three_link
-    from geoswim.magnetic.design.plot import plot_frequency
 
-    eps = 0.1
+    eps = FIG4_7_EPS
     nd = three_link(2.0, 3.0)
     ex = expand(nd)
     om = np.geomspace(0.3, 100, 6 if quick else 24)
     asym = np.array([ex.displacement_per_cycle(w, eps)[0] for w in om])
     q0 = np.stack([np.r_[0.0, 0.0, eps * ex.first_order(w)[1]] for w in om])
     Y = simulate_cycles([nd] * om.size, om, eps, 8 if quick else 25, q0=q0)
-    sim = Y[:, -1, 0] - Y[:, -2, 0]
-    rel = np.abs(asym - sim) / np.abs(sim)
-    fig = plot_frequency(om, asym, sim, eps).figure
-    np.savetxt(
-        out / "fig4_7.csv",
-        np.c_[om, asym, sim],
-        delimiter=",",
-        header="omega_Tm,asymptotic_L,simulated_L",
+    return xr.Dataset(
+        {
+            "asymptotic": (("omega",), asym, {"units": "L/cycle"}),
+            "simulated": (("omega",), Y[:, -1, 0] - Y[:, -2, 0], {"units": "L/cycle"}),
+        },
+        coords={"omega": ("omega", om, {"units": "1/T_m"})},
+        attrs={"eps": eps, "gamma": 2.0, "beta": 3.0},
     )
+
+
+def figures_fig4_7(ds: xr.Dataset) -> dict[str, PlotResult]:
+    """Asymptotics and simulation against frequency."""
+    from geoswim.magnetic.design.plot import plot_frequency
+
+    om, asym, sim = ds.omega.values, ds.asymptotic.values, ds.simulated.values
+    return {"fig4_7.png": plot_frequency(om, asym, sim, float(ds.attrs["eps"]))}
+
+
+def verdict_fig4_7(ds: xr.Dataset) -> ItemResult:
+    """The asymptotics' relative error against the O(eps^2) it is accurate to."""
+    om, asym, sim = ds.omega.values, ds.asymptotic.values, ds.simulated.values
+    eps = float(ds.attrs["eps"])
+    rel = np.abs(asym - sim) / np.abs(sim)
     k = int(np.argmax(asym))
     return ItemResult(
         thesis="asymptotic displacement per cycle agrees very well with full simulation "
@@ -55,54 +66,126 @@ def fig4_7(out: Path, quick: bool) -> ItemResult:
             f"{om[int(np.argmax(rel))]:.3g}) over omega T_m in [0.3, 100]; peak "
             f"{asym[k]:.3e} L/cycle near omega T_m = {om[k]:.3g}"
         ),
+        verdict="reproduced" if rel.max() <= eps**2 else "differs",
+        check=(
+            f"'agrees very well': the relative error at most eps^2 = {100 * eps**2:g} % (the "
+            f"expansion's order) at every frequency ({100 * rel.max():.3f} %)"
+        ),
         difference="none qualitatively; the error is O(eps^2) relative (tested)",
         explanation=(
             "uses the corrected Eq. 4.17 (full quadratic form, theta2 term kept); "
             "the printed double sum over i != j would double the cross terms and "
             "overshoot by orders of magnitude"
         ),
-        files=[_save(fig, out, "fig4_7.png"), "fig4_7.csv"],
         data={"omega": om, "asymptotic": asym, "simulated": sim, "max_rel_error": rel.max()},
     )
 
 
-@item("opt3link")
-def opt3link(out: Path, quick: bool) -> ItemResult:
-    from geoswim.magnetic.design.optimize import DEFAULT_OMEGA, asymptotic_optimum, brute_force
-    from geoswim.magnetic.design.plot import plot_landscape
+staged_item(
+    "fig4.7", compute=compute_fig4_7, figures=figures_fig4_7, verdict=verdict_fig4_7, dpi=100
+)
 
-    w, eps, th = DEFAULT_OMEGA, 0.1, 4.54
+OPT_THESIS = 4.54  # gamma = beta = 4.54 (Sec. 4.4.1)
+OPT_RTOL = 0.1
+OPT_EPS = 0.1
+METHODS = ("asymptotic", "printed_eq_4_17")
+
+
+def compute_opt3link(quick: bool) -> xr.Dataset:
+    """The three-link swimmer's best magnetisation ratios (gamma, beta) at the default
+    frequency: asymptotic optimum (corrected and printed Eq. 4.17) and the full-simulation
+    landscape over a log grid, and the displacement at the thesis's (4.54, 4.54)."""
+    from geoswim.magnetic.design.optimize import DEFAULT_OMEGA, asymptotic_optimum, brute_force
+
+    w, eps, th = DEFAULT_OMEGA, OPT_EPS, OPT_THESIS
     starts = (30.0,) if quick else (1.0, 10.0, 100.0)
-    opt = asymptotic_optimum(3, w, eps, starts=starts)
-    pr = asymptotic_optimum(3, w, eps, starts=starts, printed=True)
+    opts = [
+        asymptotic_optimum(3, w, eps, starts=starts),
+        asymptotic_optimum(3, w, eps, starts=starts, printed=True),
+    ]
     cycles = 3 if quick else 5
     g = np.geomspace(0.5, 100, 5 if quick else 16)
     ds = brute_force(g, g, w, eps, cycles=cycles)
     at_thesis = brute_force([th], [th], w, eps, cycles=cycles).attrs["best_displacement"]
-    fig = plot_landscape(
+    return (
+        ds.assign(
+            optimum_ratios=(
+                ("formula", "ratio"),
+                np.array([o.ratios for o in opts]),
+                {"units": "1", "long_name": "(gamma, beta) = (m2/m1, m3/m1)"},
+            ),
+            optimum_displacement=(
+                ("formula",),
+                [o.displacement_per_cycle for o in opts],
+                {"units": "L/cycle"},
+            ),
+            at_thesis_optimum=scalar(at_thesis, "L/cycle", "displacement at (4.54, 4.54)"),
+        )
+        .assign_coords(
+            formula=list(METHODS),
+            method_name=("formula", [o.method for o in opts]),
+            ratio=["gamma", "beta"],
+        )
+        .assign_attrs(cycles=cycles)
+    )
+
+
+def figures_opt3link(ds: xr.Dataset) -> dict[str, PlotResult]:
+    """The full-simulation landscape with the asymptotic optimum and the thesis's point."""
+    from geoswim.magnetic.design.plot import plot_landscape
+
+    w, eps = float(ds.attrs["omega"]), float(ds.attrs["eps"])
+    opt = ds.optimum_ratios.sel(formula="asymptotic").values
+    plot = plot_landscape(
         ds.displacement_per_cycle,
-        optimum=opt.ratios,
-        thesis=(th, th),
+        optimum=tuple(opt),
+        thesis=(OPT_THESIS, OPT_THESIS),
         title=(
             rf"full simulation (steady cycle), $\omega T_m = {w:.3f}$, "
             rf"$\epsilon = {eps:g}$, $u = (1, \epsilon \sin\omega t)$, $m_1 = 1$"
         ),
-    ).figure
-    ds.to_netcdf(out / "opt3link.nc", engine="h5netcdf")
-    a = ds.attrs
+    )
+    return {"opt3link.png": plot}
+
+
+def _optimum_dict(ds: xr.Dataset, method: str) -> dict:
+    r = ds.optimum_ratios.sel(formula=method).values
+    return {
+        "gamma": float(r[0]),
+        "beta": float(r[1]),
+        "displacement_per_cycle": float(ds.optimum_displacement.sel(formula=method)),
+        "method": str(ds.method_name.sel(formula=method).values),
+        "omega": float(ds.attrs["omega"]),
+        "eps": float(ds.attrs["eps"]),
+    }
+
+
+def verdict_opt3link(ds: xr.Dataset) -> ItemResult:
+    """The optimum ratios against the thesis's gamma = beta = 4.54."""
+    opt, pr = (_optimum_dict(ds, m) for m in METHODS)
+    a = {
+        k: ds.attrs[k]
+        for k in ("omega", "eps", "from_rest", "best_gamma", "best_beta", "best_displacement")
+    }
+    w, eps, n = float(a["omega"]), float(a["eps"]), ds.sizes["gamma"]
+    at_thesis = float(ds.at_thesis_optimum)
+    vg, cg = compare("gamma", opt["gamma"], OPT_THESIS, OPT_RTOL)
+    vb, cb = compare("beta", opt["beta"], OPT_THESIS, OPT_RTOL)
     return ItemResult(
         thesis="gamma = beta = 4.54 (fmincon on the asymptotic expression, D = [0, 100])",
         geoswim=(
             f"omega T_m = {w:.3f}, eps = {eps}: asymptotic optimum gamma = "
-            f"{opt.ratios[0]:.2f}, beta = {opt.ratios[1]:.2f}, "
-            f"{opt.displacement_per_cycle:.4e} L/cycle; full-simulation grid "
-            f"({g.size}x{g.size}, log-spaced 0.5..100) best gamma = "
+            f"{opt['gamma']:.2f}, beta = {opt['beta']:.2f}, "
+            f"{opt['displacement_per_cycle']:.4e} L/cycle; full-simulation grid "
+            f"({n}x{n}, log-spaced 0.5..100) best gamma = "
             f"{a['best_gamma']:.3g}, beta = {a['best_beta']:.3g}, "
             f"{a['best_displacement']:.4e} L/cycle; at the thesis's (4.54, 4.54): "
             f"{at_thesis:.4e} L/cycle ({at_thesis / a['best_displacement']:.0%} of the "
-            f"grid best); Eq. 4.17 as printed: gamma = {pr.ratios[0]:.2f}, beta = "
-            f"{pr.ratios[1]:.2f}"
+            f"grid best); Eq. 4.17 as printed: gamma = {pr['gamma']:.2f}, beta = "
+            f"{pr['beta']:.2f}"
         ),
+        verdict="reproduced" if vg == vb == "reproduced" else "differs",
+        check=f"asymptotic optimum: {cg}; {cb}",
         difference=(
             "4.54/4.54 not reproduced: beta sits on the upper bound 100, by the "
             "asymptotics at every omega T_m tried (0.5 to 47.75) and by full "
@@ -114,27 +197,38 @@ def opt3link(out: Path, quick: bool) -> ItemResult:
             "likely normalised the moments (e.g. fixed total moment or field), "
             "which it does not state, see docs/magnetic_design.md"
         ),
-        files=[_save(fig, out, "opt3link.png"), "opt3link.nc"],
         data={
-            "asymptotic": opt.as_dict(),
-            "printed_eq_4_17": pr.as_dict(),
-            "grid": dict(a),
+            "asymptotic": opt,
+            "printed_eq_4_17": pr,
+            "grid": a,
             "at_thesis_optimum": at_thesis,
         },
     )
 
 
-@item("fig4.8")
-def fig4_8(out: Path, quick: bool) -> ItemResult:
-    from matplotlib.path import Path as MplPath
+staged_item(
+    "opt3link",
+    compute=compute_opt3link,
+    figures=figures_opt3link,
+    verdict=verdict_opt3link,
+    dpi=100,
+)
 
+#: The u_trans limit cycle's enclosed curl J_y counts as zero below this share of curl J_x's.
+FIG4_8_ZERO = 1e-6
+EQ4_23 = ((5 * math.pi / 4, 3 * math.pi / 4), (0.5, 0.25), math.pi / 4)  # centre, axes, angle
+
+
+def compute_fig4_8(quick: bool) -> xr.Dataset:
+    """curl J of the two-link swimmer (m = 0.5, 1) over the shape torus, the u_trans limit
+    cycle at the default frequency with its loop integral (Eq. 4.22) beside the simulated
+    displacement per cycle, and the Eq. 4.23 loop with its integral."""
     from geoswim.gaits import ellipse
     from geoswim.gaits.integrals import sampled_loop
     from geoswim.magnetic import integrate_batch
     from geoswim.magnetic.design import decoupling as dc
     from geoswim.magnetic.design.optimize import DEFAULT_OMEGA
     from geoswim.magnetic.design.perturbation import simulate_cycles
-    from geoswim.magnetic.design.plot import plot_curl
     from geoswim.magnetic.fields import Harmonic
 
     nd = dc.two_link()
@@ -154,31 +248,70 @@ def fig4_8(out: Path, quick: bool) -> ItemResult:
         atol=1e-13,
     )
     cyc = Lc[0]
-    sim_lc = cyc[-1, :2] - cyc[0, :2]
     area_lc = dc.area_integral(nd, sampled_loop(cyc[:-1, 2:], T, order=40), 48, 512)
-    lc = cyc[:-1, 2:]
+    eq = ellipse(*EQ4_23[:2], angle=EQ4_23[2])
+    eq_pts = (eq.sample(200) + math.pi) % (2 * math.pi) - math.pi
+    delta = dc.moment_phases(nd)
+    return (
+        ds.assign(
+            limit_cycle=(("cycle_sample", "link"), cyc[:-1, 2:], {"units": "rad"}),
+            eq4_23_loop=(("loop_sample", "link"), eq_pts, {"units": "rad", "long_name": "wrapped"}),
+            limit_cycle_area=(
+                ("component",),
+                area_lc,
+                {"units": "L", "long_name": "oint J dtheta"},
+            ),
+            limit_cycle_sim=(("component",), cyc[-1, :2] - cyc[0, :2], {"units": "L"}),
+            eq423_area=(("component",), dc.area_integral(nd, eq), {"units": "L"}),
+            singular_phase=scalar(float(delta[1] - delta[0]), "rad", "theta1 - theta2 where H is"),
+        )
+        .assign_coords(link=[1, 2])
+        .assign_attrs(omega_Tm=w, m_t=[0.5, 1.0])
+    )
+
+
+def _fig4_8_numbers(ds: xr.Dataset) -> dict:
+    from matplotlib.path import Path as MplPath
+
+    lc = ds.limit_cycle.values
     orient = math.copysign(1.0, _signed_area(lc))  # -1: clockwise
-    enclosed = orient * area_lc  # iint of curl J over the region, counter-clockwise
+    area_lc = ds.limit_cycle_area.values
     T1, T2 = np.meshgrid(ds.theta1.values, ds.theta2.values, indexing="ij")
     inside = MplPath(lc).contains_points(np.c_[T1.ravel(), T2.ravel()]).reshape(T1.shape)
     cx_in = ds.curl_J.sel(component="x").values[inside]
-    cx_in = cx_in[np.isfinite(cx_in)]
-    eq = ellipse((5 * math.pi / 4, 3 * math.pi / 4), (0.5, 0.25), angle=math.pi / 4)
-    area_eq = dc.area_integral(nd, eq)
-    eq_pts = eq.sample(200)
-    eq_pts = (eq_pts + math.pi) % (2 * math.pi) - math.pi
-    delta = dc.moment_phases(nd)
-    fig = plot_curl(
+    return {
+        "orient": orient,
+        "enclosed": orient * area_lc,  # iint of curl J over the region, counter-clockwise
+        "cx_in": cx_in[np.isfinite(cx_in)],
+    }
+
+
+def figures_fig4_8(ds: xr.Dataset) -> dict[str, PlotResult]:
+    """Both components of curl J with the limit cycle, the Eq. 4.23 loop and the singular
+    lines of H."""
+    from geoswim.magnetic.design.plot import plot_curl
+
+    plot = plot_curl(
         ds,
         loops={
-            "u_trans limit cycle (clockwise)": (lc, "w"),
-            "Eq. 4.23 loop (wrapped, counter-clockwise)": (eq_pts, "k"),
+            "u_trans limit cycle (clockwise)": (ds.limit_cycle.values, "w"),
+            "Eq. 4.23 loop (wrapped, counter-clockwise)": (ds.eq4_23_loop.values, "k"),
         },
-        singular=float(delta[1] - delta[0]),
+        singular=float(ds.singular_phase),
         singular_label=r"$H$ singular: $\theta_1-\theta_2=k\pi$ ($m_n=0$)",
-    ).figure
-    ds.to_netcdf(out / "fig4_8.nc", engine="h5netcdf")
+    )
+    return {"fig4_8.png": plot}
+
+
+def verdict_fig4_8(ds: xr.Dataset) -> ItemResult:
+    """The sign of the enclosed curl J_x against the thesis's 'net positive area'."""
+    n = _fig4_8_numbers(ds)
+    orient, enclosed, cx_in = n["orient"], n["enclosed"], n["cx_in"]
+    area_lc, sim_lc = ds.limit_cycle_area.values, ds.limit_cycle_sim.values
+    area_eq = ds.eq423_area.values
+    w = float(ds.attrs["omega_Tm"])
     turn = "clockwise" if orient < 0 else "counter-clockwise"
+    ok = enclosed[0] > 0 and abs(enclosed[1]) <= FIG4_8_ZERO * abs(enclosed[0])
     return ItemResult(
         thesis=(
             "the white u_trans limit cycle covers a net positive area of curl J_x and "
@@ -190,6 +323,11 @@ def fig4_8(out: Path, quick: bool) -> ItemResult:
             f"it, iint over its region {enclosed[0]:.4e} L (curl J_y: "
             f"{enclosed[1]:.1e}); oint J dtheta = {area_lc[0]:.6e} L vs simulation "
             f"{sim_lc[0]:.6e} L per cycle; Eq. 4.23 loop: {area_eq[0]:.4e} L per cycle"
+        ),
+        verdict="reproduced" if ok else "differs",
+        check=(
+            "the integral of curl J_x over the cycle's region is positive and that of curl J_y "
+            f"below {FIG4_8_ZERO:g} of it: {enclosed[0]:.3e} L and {enclosed[1]:.1e} L"
         ),
         difference=(
             "contradicts the thesis's reading of the figure: the enclosed curl J_x is "
@@ -204,7 +342,6 @@ def fig4_8(out: Path, quick: bool) -> ItemResult:
             "The loop crosses theta1 = theta2, where H is singular but J stays "
             "bounded"
         ),
-        files=[_save(fig, out, "fig4_8.png"), "fig4_8.nc"],
         data={
             "limit_cycle_area": area_lc,
             "limit_cycle_sim": sim_lc,
@@ -215,58 +352,113 @@ def fig4_8(out: Path, quick: bool) -> ItemResult:
     )
 
 
-@item("fig4.9")
-def fig4_9(out: Path, quick: bool) -> ItemResult:
+staged_item(
+    "fig4.8", compute=compute_fig4_8, figures=figures_fig4_8, verdict=verdict_fig4_8, dpi=100
+)
+
+#: "translates along X_w": the y motion per cycle below this share of the x motion.
+FIG4_9_LATERAL = 1e-3
+
+
+def compute_fig4_9(quick: bool) -> xr.Dataset:
+    """The field of Eq. 4.24 designed for the Eq. 4.23 loop (m = 0.5, 1; period 1 s), the
+    simulated response over a few cycles, and (full report) the first-harmonic loop that
+    moves most at the same largest field."""
     from geoswim.gaits import ellipse
     from geoswim.magnetic.design.inverse import design_field, optimise_loop, simulate_design
-    from geoswim.magnetic.design.plot import plot_inverse
     from geoswim.magnetic.model import MagneticChain
 
     ch = MagneticChain(m_t=(0.5, 1.0))
-    eq = ellipse((5 * math.pi / 4, 3 * math.pi / 4), (0.5, 0.25), angle=math.pi / 4, period=1.0)
+    eq = ellipse(*EQ4_23[:2], angle=EQ4_23[2], period=1.0)
     des = design_field(ch, eq)
     cycles = 3 if quick else 10
     t, Y = simulate_design(des, cycles)
-    d = (Y[-1, :2] - Y[0, :2]) / cycles
-    fig = plot_inverse(
-        t,
-        Y,
-        des.field(t),
+    ds = xr.Dataset(
+        {
+            "state": (("time", "variable"), Y, {"units": "L, L, rad, rad"}),
+            "field": (("time", "component"), des.field(t), {"units": "T"}),
+            "displacement_per_cycle": (("xy",), (Y[-1, :2] - Y[0, :2]) / cycles, {"units": "L"}),
+            "max_field": scalar(des.max_field, "T"),
+            "min_det_H": scalar(des.min_det_H, "1"),
+            "min_distance_to_singular": scalar(des.min_distance, "rad"),
+        },
+        coords={
+            "time": ("time", t, {"units": "s"}),
+            "variable": ["x", "y", "theta1", "theta2"],
+            "component": ["Bx", "By"],
+            "xy": ["x", "y"],
+        },
+        attrs={"cycles": cycles, "period_s": 1.0, "m_t": [0.5, 1.0]},
+    )
+    if not quick:
+        g, D = optimise_loop(ch, period=1.0, max_field=des.max_field)
+        ds["optimised_offset"] = (("link",), np.asarray(g.offset), {"units": "rad"})
+        ds["optimised_cos"] = (("harmonic", "link"), np.atleast_2d(g.cos), {"units": "rad"})
+        ds["optimised_sin"] = (("harmonic", "link"), np.atleast_2d(g.sin), {"units": "rad"})
+        ds["optimised_displacement_per_cycle"] = scalar(D, "L")
+    return ds
+
+
+def figures_fig4_9(ds: xr.Dataset) -> dict[str, PlotResult]:
+    """Path, angles and designed field against time."""
+    from geoswim.magnetic.design.plot import plot_inverse
+
+    cycles = int(ds.attrs["cycles"])
+    plot = plot_inverse(
+        ds.time.values,
+        ds.state.values,
+        ds.field.values,
         title=(
             "Fig. 4.9: field from Eq. 4.24 tracking the Eq. 4.23 loop "
             f"(m = 0.5, 1; period 1 s; {cycles} cycles)"
         ),
-    ).figure
-    data = {
+    )
+    return {"fig4_9.png": plot}
+
+
+def verdict_fig4_9(ds: xr.Dataset) -> ItemResult:
+    """The motion per cycle against 'translates the swimmer along X_w'."""
+    d = ds.displacement_per_cycle.values
+    data: dict = {
         "displacement_per_cycle": d,
-        "max_field": des.max_field,
-        "min_det_H": des.min_det_H,
-        "min_distance_to_singular": des.min_distance,
+        "max_field": float(ds.max_field),
+        "min_det_H": float(ds.min_det_H),
+        "min_distance_to_singular": float(ds.min_distance_to_singular),
     }
     extra = ""
-    if not quick:
-        g, D = optimise_loop(ch, period=1.0, max_field=des.max_field)
+    if "optimised_displacement_per_cycle" in ds:
+        D = float(ds.optimised_displacement_per_cycle)
         data["optimised_loop"] = {
-            "offset": g.offset,
-            "cos": g.cos,
-            "sin": g.sin,
+            "offset": ds.optimised_offset.values,
+            "cos": ds.optimised_cos.values,
+            "sin": ds.optimised_sin.values,
             "displacement_per_cycle": D,
         }
         extra = (
             f"; optimised first-harmonic loop at the same max field: {D:.4f} L/cycle "
             f"({D / abs(d[0]):.2f}x)"
         )
+    lateral = abs(d[1]) / abs(d[0])
     return ItemResult(
         thesis="the field from Eq. 4.24 for the Eq. 4.23 loop translates the swimmer along X_w",
         geoswim=(
             f"period 1 s: {d[0]:.4f} L/cycle along x ({d[1]:.1e} along y), max field "
-            f"{des.max_field:.3f} T, min det H {des.min_det_H:.3f}{extra}"
+            f"{data['max_field']:.3f} T, min det H {data['min_det_H']:.3f}{extra}"
+        ),
+        verdict="reproduced" if lateral <= FIG4_9_LATERAL else "differs",
+        check=(
+            f"motion along the X_w axis: |dy| at most {FIG4_9_LATERAL:g} of |dx| per cycle "
+            f"({lateral:.1e}); the thesis does not state the sense along the axis"
         ),
         difference="translation along -X_w (the thesis states only 'along X_w')",
         explanation=(
             "Eq. 4.23 runs counter-clockwise over a region of negative curl J_x; "
             "the tracking is exact (angles return to theta_d to 1e-8)"
         ),
-        files=[_save(fig, out, "fig4_9.png")],
         data=data,
     )
+
+
+staged_item(
+    "fig4.9", compute=compute_fig4_9, figures=figures_fig4_9, verdict=verdict_fig4_9, dpi=100
+)

@@ -13,7 +13,6 @@ is a parameter choice of the same library model, not a different model.
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import numpy as np
 import xarray as xr
@@ -35,8 +34,8 @@ from geoswim.magnetic.analysis import PRINTED_TABLES
 from geoswim.magnetic.paths import centre, swim_circle, swim_rectangle
 from geoswim.magnetic.plot import plot_trajectory
 from geoswim.magnetic.simulate import MagneticTrajectory
-from geoswim.report.core import ItemResult, item
-from geoswim.report.stages import compare, staged_item
+from geoswim.report.core import ItemResult
+from geoswim.report.stages import compare, scalar, staged_item
 
 #: Sec. 4.3.1's swimmer: m_t = (0.5, 1), no spring, Table 4.1 defaults.
 M_TWO = (0.5, 1.0)
@@ -71,31 +70,65 @@ def _transient_share(ch: MagneticChain, frequency: float, duration: float = 100.
     return abs(net / steady - 1)
 
 
-@item("fig4.2")
-def fig4_2(out: Path, quick: bool) -> ItemResult:
-    import matplotlib.pyplot as plt
+READINGS = ("geoswim", "xi_is_cn")
+READING_LABELS = (
+    "geoswim: xi read as c_t (c_n = 0.2, T_m = 0.1 s)",
+    "xi read as c_n (c_t = 0.05)",
+)
+F_RTOL = 0.1  # tolerance on frequencies: within 10 % of the thesis's
 
+
+def compute_fig4_2(quick: bool) -> xr.Dataset:
+    """Steady displacement in ``T_max = 100 s`` under ``u_trans`` against frequency, with
+    Table 4.1's ``xi`` read as ``c_t`` (geoswim) and as ``c_n``; the peaks, and the share of the
+    transient from ``theta = 0`` in 100 s at the peak and at 7.6 Hz."""
     if quick:
         fr = np.concatenate([np.arange(1.0, 12.0, 1.0), [15, 20, 30, 50, 75, 100]])
         cycles = 30
     else:
         fr = np.concatenate([np.arange(0.5, 20.0, 0.25), np.arange(20.0, 100.1, 5.0)])
         cycles = 80
-    runs = {
-        "geoswim: xi read as c_t (c_n = 0.2, T_m = 0.1 s)": _chain(),
-        "xi read as c_n (c_t = 0.05)": _xi_is_cn_chain(),
-    }
-    short = ("geoswim", "xi_is_cn")
-    sweeps = {k: frequency_sweep(ch, fr, cycles=cycles) for k, ch in runs.items()}
+    sweeps = [frequency_sweep(ch, fr, cycles=cycles) for ch in (_chain(), _xi_is_cn_chain())]
+    pg = sweeps[0].attrs["peak_frequency"]
+    return xr.Dataset(
+        {
+            "displacement_100s": (
+                ("reading", "frequency"),
+                np.stack([100 * ds["average_speed"].values for ds in sweeps]),
+                {"units": "L", "long_name": "steady displacement in T_max = 100 s"},
+            ),
+            "peak_frequency": (
+                ("reading",),
+                [ds.attrs["peak_frequency"] for ds in sweeps],
+                {"units": "Hz"},
+            ),
+            "peak_speed": (
+                ("reading",),
+                [ds.attrs["peak_speed"] for ds in sweeps],
+                {"units": "L/s"},
+            ),
+            "transient_share_at_peak": scalar(_transient_share(_chain(), pg), "1"),
+            "transient_share_at_thesis_frequency": scalar(
+                _transient_share(_chain(), F_THESIS), "1"
+            ),
+        },
+        coords={
+            "reading": ("reading", list(READINGS), {"long_name": "; ".join(READING_LABELS)}),
+            "frequency": ("frequency", fr, {"units": "Hz"}),
+        },
+        attrs={"cycles": cycles, "m_t": list(M_TWO), "input": "trans"},
+    )
+
+
+def figures_fig4_2(ds: xr.Dataset) -> dict[str, PlotResult]:
+    """Both sweeps on a log frequency axis with their peaks, and the thesis's point."""
+    import matplotlib.pyplot as plt
+
+    fr = ds.frequency.values
     fig, ax = plt.subplots(figsize=(6.5, 4))
-    cols = ["frequency_hz"]
-    table = [fr]
-    for (k, ds), c, sk in zip(sweeps.items(), ("C0", "C1"), short, strict=True):
-        d100 = 100 * ds["average_speed"].values  # steady displacement in T_max = 100 s [L]
-        ax.plot(fr, d100, "-o", ms=2.5, color=c, label=k)
-        ax.axvline(ds.attrs["peak_frequency"], color=c, lw=0.8, ls="--")
-        cols.append(f"disp_100s_L_{sk}")
-        table.append(d100)
+    for k, label, c in zip(READINGS, READING_LABELS, ("C0", "C1"), strict=True):
+        ax.plot(fr, ds.displacement_100s.sel(reading=k), "-o", ms=2.5, color=c, label=label)
+        ax.axvline(float(ds.peak_frequency.sel(reading=k)), color=c, lw=0.8, ls="--")
     ax.plot(
         [F_THESIS],
         [V_THESIS * 2 * 100],
@@ -109,21 +142,19 @@ def fig4_2(out: Path, quick: bool) -> ItemResult:
     ax.set_title("u_trans = (1, sin wt), m = (0.5, 1), no spring")
     ax.legend(fontsize="small")
     fig.tight_layout()
-    fig.savefig(out / "fig4_2.png", dpi=110)
-    plt.close(fig)
-    np.savetxt(
-        out / "fig4_2.csv",
-        np.column_stack(table),
-        delimiter=",",
-        header=",".join(cols),
-        comments="",
-    )
-    g, a = sweeps.values()
-    pg, sg = g.attrs["peak_frequency"], g.attrs["peak_speed"]
-    pa, sa = a.attrs["peak_frequency"], a.attrs["peak_speed"]
-    tr_peak = _transient_share(_chain(), pg)
-    tr_76 = _transient_share(_chain(), F_THESIS)
+    return {"fig4_2.png": PlotResult(fig, (ax,))}
+
+
+def verdict_fig4_2(ds: xr.Dataset) -> ItemResult:
+    """Peak frequency and speed against the thesis's 7.6 Hz and 0.092 BL/s."""
+    pg, pa = (float(ds.peak_frequency.sel(reading=k)) for k in READINGS)
+    sg, sa = (float(ds.peak_speed.sel(reading=k)) for k in READINGS)
+    tr_peak = float(ds.transient_share_at_peak)
+    tr_76 = float(ds.transient_share_at_thesis_frequency)
+    cycles = int(ds.attrs["cycles"])
     per_v, per_t = V_THESIS * 2 / F_THESIS, T422 / round(100 * F_THESIS)
+    vf, cf = compare("peak frequency", pg, F_THESIS, F_RTOL, "Hz")
+    vs, cs = compare("peak speed", sg / 2, V_THESIS, V_RTOL, "BL/s")
     return ItemResult(
         thesis=(
             "displacement in T_max = 100 s over 0-100 Hz peaks at 7.6 Hz (~8 Hz); "
@@ -134,6 +165,8 @@ def fig4_2(out: Path, quick: bool) -> ItemResult:
             f"{100 * sg:.1f} L in 100 s; per cycle at the peak {sg / pg:.3f} L. With xi read "
             f"as c_n: peak {pa:.2f} Hz, {sa / 2:.3f} BL/s"
         ),
+        verdict="reproduced" if vf == vs == "reproduced" else "differs",
+        check=f"{cf}; {cs}",
         difference=(
             f"peak frequency x{F_THESIS / pg:.2f} lower, speed x{sg / 2 / V_THESIS:.1f} "
             f"higher; reading xi = c_n matches the frequency ({pa:.2f} Hz) but the speed "
@@ -156,14 +189,13 @@ def fig4_2(out: Path, quick: bool) -> ItemResult:
             f"({pg:.2f} Hz) and {100 * tr_76:.2f} % at 7.6 Hz against whole steady cycles "
             "(not plotted)."
         ),
-        files=["fig4_2.png", "fig4_2.csv"],
         data={
             "peak_frequency_hz": pg,
             "peak_speed_L_per_s": sg,
             "peak_speed_BL_per_s": sg / 2,
             "xi_is_cn": {"peak_frequency_hz": pa, "peak_speed_BL_per_s": sa / 2},
             "cycles": cycles,
-            "n_frequencies": int(fr.size),
+            "n_frequencies": int(ds.sizes["frequency"]),
             "transient_share_at_peak": tr_peak,
             "transient_share_at_7.6Hz": tr_76,
             "thesis_per_cycle_L": {"from_0.092_BL_per_s": per_v, "from_table_4.2": per_t},
@@ -171,10 +203,13 @@ def fig4_2(out: Path, quick: bool) -> ItemResult:
     )
 
 
-@item("fig4.3")
-def fig4_3(out: Path, quick: bool) -> ItemResult:
-    import matplotlib.pyplot as plt
+staged_item("fig4.2", compute=compute_fig4_2, figures=figures_fig4_2, verdict=verdict_fig4_2)
 
+
+def compute_fig4_3(quick: bool) -> xr.Dataset:
+    """The ``u_trans`` limit cycle at 7.6 Hz (fixed point of the period map, Floquet
+    multipliers), its basin over seeded random starts, the first starts' paths and one period
+    of the cycle."""
     ch = _chain()
     field = make_input("trans", 1.0, F_THESIS)
     lc = limit_cycle(ch, field)
@@ -190,42 +225,74 @@ def fig4_3(out: Path, quick: bool) -> ItemResult:
     th0 = bs["initial"].values[:n_paths]  # the first of the basin's starts are drawn
     t = np.linspace(0, cycles / F_THESIS, 40 * cycles + 1)
     Y = simulate_magnetic_batch(ch, field, t, q0=th0).states
-    # one period of the cycle itself
-    tc = np.linspace(0, 1 / F_THESIS, 201)
+    tc = np.linspace(0, 1 / F_THESIS, 201)  # one period of the cycle itself
     C = simulate_magnetic(ch, field, tc, q0=lc.fixed_point).angles
+    ds = bs.assign(
+        path=(("path", "time", "link"), Y[:, :, 2:], {"units": "rad"}),
+        cycle_angles=(("cycle_time", "link"), C, {"units": "rad"}),
+        fixed_point=(("link",), lc.fixed_point, {"units": "rad"}),
+        multiplier_modulus=(("mode",), np.abs(lc.multipliers), {"units": "1"}),
+        displacement_per_cycle=(("xy",), lc.displacement_per_cycle, {"units": "L"}),
+        residual=scalar(lc.residual, "rad"),
+    ).assign_coords(
+        time=("time", t, {"units": "s"}),
+        cycle_time=("cycle_time", tc, {"units": "s"}),
+        xy=["x", "y"],
+    )
+    ds.attrs = {  # the basin's, its fixed point now a variable
+        "frequency_Hz": F_THESIS,
+        "basin_cycles": bs.attrs["cycles"],
+        "fraction_converged": bs.attrs["fraction_converged"],
+        "seed": bs.attrs["seed"],
+    }
+    return ds
+
+
+def figures_fig4_3(ds: xr.Dataset) -> dict[str, PlotResult]:
+    """The drawn starts' paths (shifted by 2 pi onto the cycle) and the cycle."""
+    import matplotlib.pyplot as plt
+
+    fp = ds.fixed_point.values
     fig, ax = plt.subplots(figsize=(5, 5))
-    for p in Y[:, :, 2:]:
-        shift = 2 * np.pi * np.round((p[-1] - lc.fixed_point) / (2 * np.pi))
+    for p in ds.path.values:
+        shift = 2 * np.pi * np.round((p[-1] - fp) / (2 * np.pi))
         ax.plot(*(p - shift).T, lw=0.6)  # same cycle modulo 2 pi per angle
-    ax.plot(*C.T, "k", lw=2, label="limit cycle")
-    ax.plot(*lc.fixed_point, "k*", ms=10, label="fixed point of the period map")
+    ax.plot(*ds.cycle_angles.values.T, "k", lw=2, label="limit cycle")
+    ax.plot(*fp, "k*", ms=10, label="fixed point of the period map")
     ax.set_xlabel(r"$\theta_1$ [rad]")
     ax.set_ylabel(r"$\theta_2$ [rad]")
-    ax.set_title(f"u_trans at {F_THESIS} Hz: {n_paths} of {bs.sizes['sample']} random starts shown")
+    ax.set_title(
+        f"u_trans at {F_THESIS} Hz: {ds.sizes['path']} of {ds.sizes['sample']} random starts shown"
+    )
     ax.legend(fontsize="small")
     fig.tight_layout()
-    fig.savefig(out / "fig4_3.png", dpi=110)
-    plt.close(fig)
-    np.savetxt(
-        out / "fig4_3.csv",
-        np.column_stack([tc, C]),
-        delimiter=",",
-        header="t_s,theta1_rad,theta2_rad",
-        comments="",
-    )
-    mods = np.abs(lc.multipliers)
-    frac = bs.attrs["fraction_converged"]
+    return {"fig4_3.png": PlotResult(fig, (ax,))}
+
+
+def verdict_fig4_3(ds: xr.Dataset) -> ItemResult:
+    """Every seeded start reaching the cycle, and its multipliers inside the unit circle."""
+    mods = ds.multiplier_modulus.values
+    fp = ds.fixed_point.values
+    frac = float(ds.attrs["fraction_converged"])
+    n_paths = ds.sizes["path"]
+    ok = frac == 1.0 and mods.max() < 1
     return ItemResult(
         thesis=(
             "all random initial orientations converge to the same limit cycle in "
             "(theta_1, theta_2): a large basin, even from links off by pi"
         ),
         geoswim=(
-            f"{100 * frac:.1f} % of {bs.sizes['sample']} seeded uniform starts in "
-            f"[-pi, pi]^2 reach the cycle (mod 2 pi) within {bs.attrs['cycles']} periods; "
+            f"{100 * frac:.1f} % of {ds.sizes['sample']} seeded uniform starts in "
+            f"[-pi, pi]^2 reach the cycle (mod 2 pi) within {ds.attrs['basin_cycles']} periods; "
             f"Floquet multipliers |mu| = {mods[0]:.3g}, {mods[1]:.3g}; fixed point "
-            f"theta = ({lc.fixed_point[0]:.3f}, {lc.fixed_point[1]:.3f}) rad; "
-            f"{lc.displacement_per_cycle[0]:.4f} L per cycle along x"
+            f"theta = ({fp[0]:.3f}, {fp[1]:.3f}) rad; "
+            f"{float(ds.displacement_per_cycle[0]):.4f} L per cycle along x"
+        ),
+        verdict="reproduced" if ok else "differs",
+        check=(
+            "'all converge': every seeded start reaches the cycle (mod 2 pi) and both Floquet "
+            f"multipliers lie inside the unit circle ({100 * frac:.1f} %, max |mu| "
+            f"{mods.max():.3g})"
         ),
         difference=(
             "qualitatively the same; the thesis gives no multipliers (geoswim's are an addition)"
@@ -239,14 +306,16 @@ def fig4_3(out: Path, quick: bool) -> ItemResult:
             f"the first {n_paths} of the basin's seeded starts. The cycle's size "
             f"depends on the drag reading (see {DIAG})."
         ),
-        files=["fig4_3.png", "fig4_3.csv"],
         data={
             "multipliers_modulus": mods.tolist(),
-            "fixed_point": lc.fixed_point.tolist(),
+            "fixed_point": fp.tolist(),
             "fraction_converged": frac,
-            "residual": lc.residual,
+            "residual": float(ds.residual),
         },
     )
+
+
+staged_item("fig4.3", compute=compute_fig4_3, figures=figures_fig4_3, verdict=verdict_fig4_3)
 
 
 def compute_fig4_4(quick: bool) -> xr.Dataset:
@@ -326,41 +395,77 @@ def verdict_fig4_4(ds: xr.Dataset) -> ItemResult:
 staged_item("fig4.4", compute=compute_fig4_4, figures=figures_fig4_4, verdict=verdict_fig4_4)
 
 
-@item("fig4.5")
-def fig4_5(out: Path, quick: bool) -> ItemResult:
-    import matplotlib.pyplot as plt
+#: "tracks a rectangle": the centroid stays within this share of the shorter side of the
+#: reference rectangle.
+FIG4_5_SHARE = 0.25
 
+
+def compute_fig4_5(quick: bool) -> xr.Dataset:
+    """A rectangle by switching ``R_{k pi/2} u_trans`` (Eq. 4.9) at 7.6 Hz: the chain centroid
+    relative to its start [L], the link angles, the reference and the tracking errors."""
     ch = _chain()
     w, h = (2.0, 1.0) if quick else (4.0, 2.0)
     res = swim_rectangle(ch, w, h, frequency=F_THESIS, samples_per_cycle=4 if quick else 10)
     tr = res.trajectory
-    c = centre(ch, tr.states) - centre(ch, tr.states[0])
+    e = res.errors
+    return xr.Dataset(
+        {
+            "centroid": (
+                ("time", "xy"),
+                centre(ch, tr.states) - centre(ch, tr.states[0]),
+                {"units": "L"},
+            ),
+            "angles": (("time", "link"), tr.angles, {"units": "rad"}),
+            "reference": (("corner", "xy"), res.reference, {"units": "L"}),
+            "switching_time": (("side",), e["switching_times"], {"units": "s"}),
+            "error_max": scalar(e["max"], "L", "largest distance to the reference"),
+            "error_rms": scalar(e["rms"], "L"),
+            "error_final": scalar(e["final"], "L", "distance from the start at the end"),
+        },
+        coords={
+            "time": ("time", tr.times, {"units": "s"}),
+            "xy": ["x", "y"],
+            "link": [1, 2],
+            "side": [1, 2, 3, 4],
+        },
+        attrs={"width_L": w, "height_L": h, "frequency_Hz": F_THESIS},
+    )
+
+
+def figures_fig4_5(ds: xr.Dataset) -> dict[str, PlotResult]:
+    """The centroid's path over the reference, and each side's wrapped angle cycle."""
+    import matplotlib.pyplot as plt
+
     fig, axes = plt.subplots(1, 2, figsize=(10, 4))
-    axes[0].plot(*c.T, lw=0.8, label="chain centroid")
-    axes[0].plot(*res.reference.T, "r--", lw=1, label="reference (Eq. 4.9)")
+    axes[0].plot(*ds.centroid.values.T, lw=0.8, label="chain centroid")
+    axes[0].plot(*ds.reference.values.T, "r--", lw=1, label="reference (Eq. 4.9)")
     axes[0].set_aspect("equal", adjustable="datalim")
     axes[0].set_xlabel("x / L")
     axes[0].set_ylabel("y / L")
     axes[0].legend(fontsize="small")
-    edges = [0.0, *res.errors["switching_times"]]
+    t = ds.time.values
+    edges = [0.0, *ds.switching_time.values]
     for k in range(4):
-        m = (tr.times >= edges[k]) & (tr.times < edges[k + 1])
-        th = np.angle(np.exp(1j * tr.angles[m]))
+        m = (t >= edges[k]) & (t < edges[k + 1])
+        th = np.angle(np.exp(1j * ds.angles.values[m]))
         axes[1].plot(*th.T, ".", ms=1.5, label=f"side {k + 1}: R_{k}pi/2 u_trans")
     axes[1].set_xlabel(r"$\theta_1$ (wrapped) [rad]")
     axes[1].set_ylabel(r"$\theta_2$ (wrapped) [rad]")
     axes[1].legend(fontsize="small", markerscale=5)
     fig.tight_layout()
-    fig.savefig(out / "fig4_5.png", dpi=110)
-    plt.close(fig)
-    np.savetxt(
-        out / "fig4_5.csv",
-        np.column_stack([tr.times, c, tr.angles]),
-        delimiter=",",
-        header="t_s,cx_L,cy_L,theta1_rad,theta2_rad",
-        comments="",
-    )
-    e = res.errors
+    return {"fig4_5.png": PlotResult(fig, tuple(axes))}
+
+
+def verdict_fig4_5(ds: xr.Dataset) -> ItemResult:
+    """The tracking error against 'tracks a rectangle'."""
+    w, h = float(ds.attrs["width_L"]), float(ds.attrs["height_L"])
+    e = {
+        "max": float(ds.error_max),
+        "rms": float(ds.error_rms),
+        "final": float(ds.error_final),
+        "switching_times": ds.switching_time.values.tolist(),
+    }
+    bound = FIG4_5_SHARE * min(w, h)
     return ItemResult(
         thesis=(
             "switching R_{k pi/2} u_trans at t_1..t_4 (Eq. 4.9, chosen from the average "
@@ -373,6 +478,11 @@ def fig4_5(out: Path, quick: bool) -> ItemResult:
             f"distance to the reference {e['max']:.3f} L, rms {e['rms']:.3f} L, final "
             f"{e['final']:.3f} L from the start"
         ),
+        verdict="reproduced" if e["max"] <= bound else "differs",
+        check=(
+            f"'tracks a rectangle': the centroid stays within {FIG4_5_SHARE:g} of the shorter "
+            f"side ({bound:.3g} L) of the reference (largest distance {e['max']:.3f} L)"
+        ),
         difference="same behaviour; the thesis gives no error numbers",
         explanation=(
             "Switching times are side / measured steady speed; the heading turn is "
@@ -381,62 +491,83 @@ def fig4_5(out: Path, quick: bool) -> ItemResult:
             "to the new constant component), as the thesis notes. Each side's "
             "(theta_1, theta_2) cycle is the first one rotated by k pi/2."
         ),
-        files=["fig4_5.png", "fig4_5.csv"],
         data={"errors": e, "width_L": w, "height_L": h},
     )
 
 
-@item("fig4.6")
-def fig4_6(out: Path, quick: bool) -> ItemResult:
-    import matplotlib.pyplot as plt
+staged_item("fig4.5", compute=compute_fig4_5, figures=figures_fig4_5, verdict=verdict_fig4_5)
 
+RATIOS = (20.0, 200.0)  # w_slow = w / ratio
+#: "turns (nearly) in place" against "traces a circle": the w/20 circle at most this share of
+#: the w/200 one, which is a circle (fit rms at most 1 % of its radius).
+FIG4_6_SHARE, FIG4_6_FIT = 0.2, 0.01
+
+
+def compute_fig4_6(quick: bool) -> xr.Dataset:
+    """``u_circle`` (Eq. 4.10) with ``w_slow = w/20`` and ``w/200``: the fitted circles of the
+    centroid, their predicted radii ``v0 / w_slow``, and head and centroid paths sampled 40
+    times a field cycle."""
     ch = _chain()
-    res = {r: swim_circle(ch, ratio=r, frequency=F_THESIS) for r in (20.0, 200.0)}
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4.5))
-    rows = []
-    for ax, (r, c) in zip(axes, res.items(), strict=True):
-        # swim_circle() samples once per field cycle; redraw the same run with 40 samples a cycle
+    runs = {r: swim_circle(ch, ratio=r, frequency=F_THESIS) for r in RATIOS}
+    keys = ("w_slow", "radius", "predicted_radius", "fit_rms", "net_displacement")
+    units = ("rad/s", "L", "L", "L", "L")
+    ds = xr.Dataset(
+        {
+            k: (("ratio",), [float(c[k]) for c in runs.values()], {"units": u})
+            for k, u in zip(keys, units, strict=True)
+        },
+        coords={"ratio": list(RATIOS), "xy": ["x", "y"]},
+        attrs={"frequency_Hz": F_THESIS},
+    )
+    ds["circle_centre"] = (("ratio", "xy"), np.stack([c["centre"] for c in runs.values()]))
+    ds["circle_centre"].attrs["units"] = "L"
+    for r, c in runs.items():
+        # swim_circle() samples once per field cycle; redraw the same run, 40 samples a cycle
         T = c["trajectory"].times[-1]
         t = np.linspace(0, T, 40 * round(T * F_THESIS) + 1)
         tr = simulate_magnetic(ch, u_circle(1.0, F_THESIS, c["w_slow"]), t)
-        p = centre(ch, tr.states)
-        ax.plot(*(tr.head / ch.L).T, lw=0.5, label="head")
-        ax.plot(*p.T, lw=1.0, label="centroid")
+        dim = f"time_w{r:g}"
+        ds = ds.assign_coords({dim: (dim, t, {"units": "s"})})
+        ds[f"head_w{r:g}"] = ((dim, "xy"), tr.head / ch.L, {"units": "L"})
+        ds[f"centroid_w{r:g}"] = ((dim, "xy"), centre(ch, tr.states), {"units": "L"})
+    return ds
+
+
+def figures_fig4_6(ds: xr.Dataset) -> dict[str, PlotResult]:
+    """Head and centroid paths for both slow rates, with the fitted circles."""
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.5))
+    for ax, r in zip(axes, RATIOS, strict=True):
+        c = ds.sel(ratio=r)
+        ax.plot(*ds[f"head_w{r:g}"].values.T, lw=0.5, label="head")
+        ax.plot(*ds[f"centroid_w{r:g}"].values.T, lw=1.0, label="centroid")
         phi = np.linspace(0, 2 * np.pi, 200)
+        R, (cx, cy) = float(c.radius), c.circle_centre.values
         ax.plot(
-            c["centre"][0] + c["radius"] * np.cos(phi),
-            c["centre"][1] + c["radius"] * np.sin(phi),
+            cx + R * np.cos(phi),
+            cy + R * np.sin(phi),
             "k:",
             lw=1.2,
             label="circle fitted to the\ncentroid once per cycle",
         )
         ax.set_aspect("equal", adjustable="datalim")
-        ax.set_title(f"w_slow = w/{r:g}: R = {c['radius']:.3f} L")
+        ax.set_title(f"w_slow = w/{r:g}: R = {R:.3f} L")
         ax.set_xlabel("x / L")
         ax.set_ylabel("y / L")
         ax.legend(fontsize="small")
-        rows.append(
-            [
-                r,
-                c["w_slow"],
-                c["radius"],
-                c["predicted_radius"],
-                c["fit_rms"],
-                c["net_displacement"],
-            ]
-        )
     fig.tight_layout()
-    fig.savefig(out / "fig4_6.png", dpi=110)
-    plt.close(fig)
-    np.savetxt(
-        out / "fig4_6.csv",
-        np.array(rows),
-        delimiter=",",
-        comments="",
-        header="ratio,w_slow_rad_s,radius_L,predicted_radius_L,fit_rms_L,net_displacement_L",
-    )
-    a, b = res[20.0], res[200.0]
+    return {"fig4_6.png": PlotResult(fig, tuple(axes))}
+
+
+def verdict_fig4_6(ds: xr.Dataset) -> ItemResult:
+    """The two circles against 'turns nearly in place' and 'traces a circle'."""
+    keys = ("w_slow", "radius", "predicted_radius", "fit_rms", "net_displacement")
+    a, b = ({k: float(ds[k].sel(ratio=r)) for k in keys} for r in RATIOS)
+    for d, r in zip((a, b), RATIOS, strict=True):
+        d["centre"] = ds.circle_centre.sel(ratio=r).values
     v0 = a["predicted_radius"] * a["w_slow"]  # steady u_trans speed [L/s] at 7.6 Hz
+    ok = a["radius"] <= FIG4_6_SHARE * b["radius"] and b["fit_rms"] <= FIG4_6_FIT * b["radius"]
     return ItemResult(
         thesis=(
             "u_circle = R(w_slow t) u_trans (Eq. 4.10): w_slow = w/20 turns (nearly) in "
@@ -448,6 +579,13 @@ def fig4_6(out: Path, quick: bool) -> ItemResult:
             f"{b['predicted_radius']:.3f} L, fit rms {b['fit_rms']:.1e} L); one slow "
             f"turn returns the centroid to within {a['net_displacement']:.3f} / "
             f"{b['net_displacement']:.3f} L of its start"
+        ),
+        verdict="reproduced" if ok else "differs",
+        check=(
+            f"'nearly in place' and 'a circle': the w/20 circle's radius at most "
+            f"{FIG4_6_SHARE:g} of the w/200 one's ({a['radius'] / b['radius']:.3f}), and the "
+            f"w/200 path a circle to {100 * FIG4_6_FIT:g} % of its radius (fit rms "
+            f"{b['fit_rms'] / b['radius']:.1e})"
         ),
         difference=(
             "same qualitative result; the thesis gives no radii. 'Turn in place' is a "
@@ -461,13 +599,11 @@ def fig4_6(out: Path, quick: bool) -> ItemResult:
             f"{v0 / 2:.3f} BL/s ({BL}) at {F_THESIS} Hz, x{v0 / 2 / V_THESIS:.1f} the "
             f"thesis's {V_THESIS} BL/s (as in fig4.4; see {DIAG})."
         ),
-        files=["fig4_6.png", "fig4_6.csv"],
-        data={
-            "v0_L_per_s": v0,
-            "w20": {k: v for k, v in a.items() if k != "trajectory"},
-            "w200": {k: v for k, v in b.items() if k != "trajectory"},
-        },
+        data={"v0_L_per_s": v0, "w20": a, "w200": b},
     )
+
+
+staged_item("fig4.6", compute=compute_fig4_6, figures=figures_fig4_6, verdict=verdict_fig4_6)
 
 
 #: Tolerances (rtol, atol) of the single-input rows' convergence check; the tables themselves
@@ -490,6 +626,12 @@ def _single_input(ds, rtol: float, atol: float) -> np.ndarray:
     te = np.arange(round(ds.attrs["duration"] * f) + 1) / f
     Y = simulate_magnetic_batch(chains, fields, te, rtol=rtol, atol=atol).states
     return np.hypot(*(Y[:, -1, :2] - Y[:, 0, :2]).T).reshape(len(rows), len(cols))
+
+
+def _printed_rows(table: str) -> dict[str, list[float]]:
+    """The printed rows (input -> values in column order) of Table ``table``."""
+    rows: dict[str, list[float]] = PRINTED_TABLES[table]["rows"]  # type: ignore[assignment]
+    return rows
 
 
 def _printed(v: float) -> str:
@@ -523,39 +665,81 @@ def _tables_html(tabs, single) -> str:
     return "\n".join(parts)
 
 
-@item("tables4.2-4.5")
-def tables4_2_5(out: Path, quick: bool) -> ItemResult:
+TABLE_VARS = ("displacement", "dx", "dy", "per_cycle", "printed")
+
+
+def _key(name: str) -> str:
+    """Variable suffix of Table ``name`` (``4.2`` -> ``T4_2``)."""
+    return "T" + name.replace(".", "_")
+
+
+def compute_tables4_2_5(quick: bool) -> xr.Dataset:
+    """Tables 4.2-4.5 regenerated (net displacement [L] in 100 s at 7.6 Hz from theta = 0,
+    beside the printed values), and their single-input rows recomputed at three tolerances;
+    each table's variables carry its suffix (``displacement_T4_2``)."""
     names = ("4.2", "4.3") if quick else ("4.2", "4.3", "4.4", "4.5")
     tabs = regenerate_tables(frequency=F_THESIS, tables=names)
-    single = {
-        n: {
-            "rows": [r for r in SINGLE if r in ds["input"].values],
-            "d": [_single_input(ds, rt, at) for rt, at in TOLERANCES],
+    parts = []
+    for n, ds in tabs.items():
+        k = _key(n)
+        rows = [r for r in SINGLE if r in ds["input"].values]
+        d = np.stack([_single_input(ds, rt, at) for rt, at in TOLERANCES])
+        t = ds[list(TABLE_VARS)].rename(
+            {v: f"{v}_{k}" for v in TABLE_VARS}
+            | {"input": f"input_{k}", "magnetization": f"magnetization_{k}"}
+        )
+        t[f"single_{k}"] = (
+            ("rtol", f"single_input_{k}", f"magnetization_{k}"),
+            d,
+            {"units": "L", "long_name": "single-input rows at rtol"},
+        )
+        t = t.assign_coords({f"single_input_{k}": rows})
+        t.attrs = {f"{k}_{a}": int(v) if isinstance(v, bool) else v for a, v in ds.attrs.items()}
+        parts.append(t)
+    out = xr.merge(parts, combine_attrs="no_conflicts")
+    out = out.assign_coords(
+        rtol=("rtol", [rt for rt, _ in TOLERANCES]), atol=("rtol", [at for _, at in TOLERANCES])
+    )
+    out.attrs["tables"] = list(names)
+    out.attrs["quick"] = int(quick)
+    return out
+
+
+def _split_tables(ds: xr.Dataset) -> tuple[dict[str, xr.Dataset], dict[str, dict]]:
+    """The regenerated tables (dims ``input``, ``magnetization``, their own attrs) and the
+    single-input rows (``rows``, ``d`` per tolerance) of the Dataset of
+    :func:`compute_tables4_2_5`."""
+    tabs, single = {}, {}
+    for n in [str(v) for v in np.atleast_1d(ds.attrs["tables"])]:
+        k = _key(n)
+        t = ds[[f"{v}_{k}" for v in TABLE_VARS]].rename(
+            {f"{v}_{k}": v for v in TABLE_VARS}
+            | {f"input_{k}": "input", f"magnetization_{k}": "magnetization"}
+        )
+        t = t.drop_vars([c for c in t.coords if c not in ("input", "magnetization")])
+        t.attrs = {a[len(k) + 1 :]: v for a, v in ds.attrs.items() if a.startswith(f"{k}_")}
+        tabs[n] = t
+        d = ds[f"single_{k}"].values
+        single[n] = {
+            "rows": [str(r) for r in ds[f"single_input_{k}"].values],
+            "d": [d[j] for j in range(d.shape[0])],
         }
-        for n, ds in tabs.items()
-    }
-    tol_cols = ",".join(f"single_input_L_rtol{rt:g}" for rt, _ in TOLERANCES)
-    rows = [
-        "table,input,magnetization,printed,geoswim_displacement_L,dx_L,dy_L,"
-        f"steady_per_cycle_L,{tol_cols}"
-    ]
-    for name, ds in tabs.items():
-        for inp in ds["input"].values:
-            for j, c in enumerate(ds["magnetization"].values):
-                s = ds.sel(input=inp, magnetization=c)
-                if inp in SINGLE:
-                    k = single[name]["rows"].index(inp)
-                    extra = ",".join(f"{d[k, j]:.6g}" for d in single[name]["d"])
-                else:
-                    extra = "," * (len(TOLERANCES) - 1)
-                rows.append(
-                    f'{name},{inp},"{c}",{_printed(float(s.printed))},'
-                    f"{float(s.displacement):.6g},{float(s.dx):.6g},{float(s.dy):.6g},"
-                    f"{float(s.per_cycle):.6g},{extra}"
-                )
-    (out / "tables4_2-4_5.csv").write_text("\n".join(rows) + "\n")
+    return tabs, single
+
+
+def tables_tables4_2_5(ds: xr.Dataset) -> dict[str, str]:
+    """Printed against regenerated values, one table per thesis table."""
+    tabs, single = _split_tables(ds)
     html = _tables_html(tabs, single)
-    (out / "tables4_2-4_5.html").write_text(f"<!doctype html><meta charset='utf-8'>{html}")
+    return {"tables4_2-4_5.html": f"<!doctype html><meta charset='utf-8'>{html}"}
+
+
+def verdict_tables4_2_5(ds: xr.Dataset) -> ItemResult:
+    """Table 4.2's u_trans (1, 2) entry against 18.12, the zero rows and the single-input
+    rows."""
+    tabs, single = _split_tables(ds)
+    names = tuple(tabs)
+    quick = bool(ds.attrs["quick"])
 
     def value(n, inp, c):
         ds = tabs[n]
@@ -595,9 +779,7 @@ def tables4_2_5(out: Path, quick: bool) -> ItemResult:
         t4 = tabs["4.4"]
         r3 = [
             float(t4.displacement.sel(input="trans", magnetization=c)) / p
-            for c, p in zip(
-                t4["magnetization"].values, PRINTED_TABLES["4.4"]["rows"]["trans"], strict=True
-            )
+            for c, p in zip(t4["magnetization"].values, _printed_rows("4.4")["trans"], strict=True)
         ]
         three = (
             f"; three-link Table 4.4 u_trans: geoswim/printed x{r3[0]:.2f} (1,4.54,0), "
@@ -621,12 +803,17 @@ def tables4_2_5(out: Path, quick: bool) -> ItemResult:
             "every cycle end)"
         )
     skipped = "" if not quick else " (--quick: Tables 4.4-4.5, the three-link ones, skipped)"
+    verdict, check = compare(
+        "Table 4.2 u_trans (1, 2), the two-link swimmer's translation", g12, T422, V_RTOL, "L"
+    )
     return ItemResult(
+        verdict=verdict,
+        check=check,
         thesis="; ".join(
             f"T{n} "
             + ", ".join(
                 f"{r} " + "/".join(_printed(v) for v in vals)
-                for r, vals in PRINTED_TABLES[n]["rows"].items()
+                for r, vals in _printed_rows(n).items()
             )
             for n in names
         )
@@ -662,7 +849,6 @@ def tables4_2_5(out: Path, quick: bool) -> ItemResult:
             f"Fig. 4.2; no discrete hypothesis reproduces 18.12 (see {DIAG}). (0, 8 sin) "
             "entries depend on which side the links swing to (the thesis's remark)."
         ),
-        files=["tables4_2-4_5.csv", "tables4_2-4_5.html"],
         data={
             n: {
                 "displacement": ds.displacement.values.tolist(),
@@ -680,6 +866,15 @@ def tables4_2_5(out: Path, quick: bool) -> ItemResult:
     )
 
 
+staged_item(
+    "tables4.2-4.5",
+    compute=compute_tables4_2_5,
+    figures=None,
+    tables=tables_tables4_2_5,
+    verdict=verdict_tables4_2_5,
+)
+
+
 def _simulated_turning_time(ch: MagneticChain, theta_star: float, t_max: float) -> float:
     """Time for a single link from theta = 0 in B = (0, B) to reach ``theta_star`` (dense
     sampling of the integrated motion, linear interpolation)."""
@@ -689,38 +884,59 @@ def _simulated_turning_time(ch: MagneticChain, theta_star: float, t_max: float) 
     return float(t[k - 1] + (theta_star - th[k - 1]) * (t[k] - t[k - 1]) / (th[k] - th[k - 1]))
 
 
-@item("fig4.13")
-def fig4_13(out: Path, quick: bool) -> ItemResult:
-    import matplotlib.pyplot as plt
+#: Eq. 4.26's T_turn ~ 1/M: the log-log slope within this of -1, and the simulation within
+#: this (relative) of the closed form.
+FIG4_13_SLOPE, FIG4_13_RTOL = 0.01, 1e-4
+TURN_TARGET = math.pi / 2 - 0.05
 
-    target = math.pi / 2 - 0.05
+
+def compute_fig4_13(quick: bool) -> xr.Dataset:
+    """Time for a single link to turn from 0 to ``pi/2 - 0.05`` against magnetisation: the
+    closed form (Eq. 4.26 inverted), Eq. 4.26 as printed and the simulation."""
     h = np.linspace(0.25, 4.0, 6 if quick else 16)
     chains = [MagneticChain(m_t=(1.0,), magnetization=v) for v in h]
-    closed = np.array([turning_time(c, target) for c in chains])
+    closed = np.array([turning_time(c, TURN_TARGET) for c in chains])
     # Eq. 4.26 as printed, theta = 2 atan(tanh(3 t / T_m)), inverted at theta*
-    eq426 = np.array([c.T_m / 3 * math.atanh(math.tan(target / 2)) for c in chains])
+    eq426 = np.array([c.T_m / 3 * math.atanh(math.tan(TURN_TARGET / 2)) for c in chains])
     sim = np.array(
-        [_simulated_turning_time(c, target, 3 * tc) for c, tc in zip(chains, closed, strict=True)]
+        [
+            _simulated_turning_time(c, TURN_TARGET, 3 * tc)
+            for c, tc in zip(chains, closed, strict=True)
+        ]
     )
-    slope = float(np.polyfit(np.log(h), np.log(sim), 1)[0])
+    return xr.Dataset(
+        {
+            "closed_form": (("magnetization",), closed, {"units": "s"}),
+            "eq4_26": (("magnetization",), eq426, {"units": "s"}),
+            "simulated": (("magnetization",), sim, {"units": "s"}),
+        },
+        coords={"magnetization": ("magnetization", h, {"units": "A/m"})},
+        attrs={"target_rad": TURN_TARGET, "volume_m3": 1.0, "field_T": 1.0},
+    )
+
+
+def figures_fig4_13(ds: xr.Dataset) -> dict[str, PlotResult]:
+    """Closed form and simulation against magnetisation."""
+    import matplotlib.pyplot as plt
+
+    h = ds.magnetization.values
     fig, ax = plt.subplots(figsize=(5.5, 4))
-    ax.plot(h, closed, "-", label="closed form (Eq. 4.26)")
-    ax.plot(h, sim, "o", ms=4, label="simulation")
+    ax.plot(h, ds.closed_form.values, "-", label="closed form (Eq. 4.26)")
+    ax.plot(h, ds.simulated.values, "o", ms=4, label="simulation")
     ax.set_xlabel("magnetisation h [A/m] (V = 1 m^3, B = 1 T)")
     ax.set_ylabel("time to turn 0 -> pi/2 - 0.05 [s]")
     ax.set_title("single link; experimental curve not available")
     ax.legend(fontsize="small")
     fig.tight_layout()
-    fig.savefig(out / "fig4_13.png", dpi=110)
-    plt.close(fig)
-    np.savetxt(
-        out / "fig4_13.csv",
-        np.column_stack([h, closed, eq426, sim]),
-        delimiter=",",
-        header="h_A_per_m,T_closed_form_s,T_eq4_26_s,T_simulated_s",
-        comments="",
-    )
+    return {"fig4_13.png": PlotResult(fig, (ax,))}
+
+
+def verdict_fig4_13(ds: xr.Dataset) -> ItemResult:
+    """The 1/M law and the simulation against the closed form (the experiment is missing)."""
+    h, closed, sim = ds.magnetization.values, ds.closed_form.values, ds.simulated.values
+    slope = float(np.polyfit(np.log(h), np.log(sim), 1)[0])
     rel = float(np.max(np.abs(sim - closed) / closed))
+    ok = abs(slope + 1) <= FIG4_13_SLOPE and rel <= FIG4_13_RTOL
     return ItemResult(
         thesis=(
             "T_turn ~ 1/M from theta = 2 atan(tanh(3 t / T_m)) (Eq. 4.26); simulation "
@@ -730,6 +946,12 @@ def fig4_13(out: Path, quick: bool) -> ItemResult:
             f"simulated T_turn matches the closed form within {rel:.1e} (relative) over "
             f"h = {h[0]:g}-{h[-1]:g} A/m; log-log slope {slope:.4f}; e.g. h = 1: "
             f"{closed[np.argmin(abs(h - 1))]:.4f} s to reach pi/2 - 0.05"
+        ),
+        verdict="reproduced" if ok else "differs",
+        check=(
+            f"T_turn ~ 1/M: the log-log slope within {FIG4_13_SLOPE:g} of -1 ({slope:.4f}) and "
+            f"the simulation within {FIG4_13_RTOL:g} of Eq. 4.26 ({rel:.1e}); the experimental "
+            "curve is not available and is not checked"
         ),
         difference=(
             "closed form and simulation agree; the experimental red curve is not "
@@ -743,13 +965,15 @@ def fig4_13(out: Path, quick: bool) -> ItemResult:
             "Eq. 4.25's printed x-entry of g_1 is corrected (-3 sin^2), which does "
             "not affect theta."
         ),
-        files=["fig4_13.png", "fig4_13.csv"],
         data={
             "h": h.tolist(),
             "closed_form_s": closed.tolist(),
-            "eq4_26_s": eq426.tolist(),
+            "eq4_26_s": ds.eq4_26.values.tolist(),
             "simulated_s": sim.tolist(),
             "loglog_slope": slope,
             "max_rel_diff": rel,
         },
     )
+
+
+staged_item("fig4.13", compute=compute_fig4_13, figures=figures_fig4_13, verdict=verdict_fig4_13)

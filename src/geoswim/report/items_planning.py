@@ -1,14 +1,16 @@
 """Report items of the planning area: rotation gaits (Figs. 3.6-3.8), translation from the
 averaged-body-frame attitude (Fig. 3.9) and the simulated side of the robot comparison
-(Fig. 3.12)."""
+(Fig. 3.12), each in three parts (:mod:`geoswim.report.stages`)."""
 
 from __future__ import annotations
 
-from pathlib import Path
+from typing import Any, Literal
 
 import numpy as np
+import xarray as xr
 
 from geoswim.core.lie import SE3, SO3
+from geoswim.core.plotting import PlotResult
 from geoswim.gaits import get_gait
 from geoswim.kinematic.bodies import swimmer3d
 from geoswim.kinematic.planning import (
@@ -19,7 +21,8 @@ from geoswim.kinematic.planning import (
     screw_direction,
 )
 from geoswim.kinematic.simulate import simulate_gait
-from geoswim.report.core import ItemResult, item
+from geoswim.report.core import ItemResult
+from geoswim.report.stages import staged_item
 
 
 def _unwrapped_rotation_vectors(R: np.ndarray) -> np.ndarray:
@@ -38,57 +41,105 @@ def _unwrapped_rotation_vectors(R: np.ndarray) -> np.ndarray:
     return np.array(out)
 
 
-@item("fig3.6-3.8")
-def fig3_6_8(out: Path, quick: bool) -> ItemResult:
+ROTATIONS = ["rotate-x", "rotate-y", "rotate-z", "rotate-x-ellipse", "rotate-z-ellipse"]
+#: The thesis's rotation gaits (Eq. 3.23-3.25) and what a usable one must do per cycle.
+THESIS_ROTATIONS = ("rotate-x", "rotate-y", "rotate-z")
+MIN_ANGLE, MIN_PURITY = 1e-3, 0.99  # rad per cycle; share of the rotation about one axis
+FIG3_6_CYCLES = 10
+
+
+def compute_fig3_6_8(quick: bool) -> xr.Dataset:
+    """Per-cycle twist, angle and purity of the rotation primitives against their scale
+    (Eq. L.1), the gait loops, and the unwrapped rotation vector over 10 cycles."""
+    lib = default_library(steps_per_cycle=16 if quick else 40)
+    ds = calibrate(lib, scales=(1.0,) if quick else (0.25, 0.5, 0.75, 1.0), names=ROTATIONS)
+    loops, rotation = [], []
+    for n in ROTATIONS:
+        loops.append(lib.gaits[n].sample(200))
+        G = [np.eye(4)]
+        M = lib.cycle_motion(n)
+        for _ in range(FIG3_6_CYCLES):
+            G.append(G[-1] @ M)
+        # rotation vector after n cycles, unwrapped (the angle accumulates past pi)
+        rotation.append(_unwrapped_rotation_vectors(np.array(G)[:, :3, :3]))
+    return ds.assign(
+        loop=(("primitive", "sample", "joint"), np.stack(loops), {"units": "rad"}),
+        rotation_vector=(
+            ("primitive", "cycle", "rotation_component"),
+            np.stack(rotation),
+            {"units": "rad", "long_name": "rotation vector after n cycles, unwrapped"},
+        ),
+        home=(("joint",), np.asarray(lib.home), {"units": "rad"}),
+    ).assign_coords(
+        cycle=np.arange(FIG3_6_CYCLES + 1), rotation_component=["theta_x", "theta_y", "theta_z"]
+    )
+
+
+def figures_fig3_6_8(ds: xr.Dataset) -> dict[str, PlotResult]:
+    """Each gait's loop around the home shape, and its rotation vector over the cycles."""
     import matplotlib.pyplot as plt
 
-    lib = default_library(steps_per_cycle=16 if quick else 40)
-    names = ["rotate-x", "rotate-y", "rotate-z", "rotate-x-ellipse", "rotate-z-ellipse"]
-    ds = calibrate(lib, scales=(1.0,) if quick else (0.25, 0.5, 0.75, 1.0), names=names)
-    ds.twist.to_dataframe().unstack("component")["twist"].join(
-        ds[["angle", "purity", "translation"]].to_dataframe()
-    ).to_csv(out / "rotation_calibration.csv")
-    cycles = 10
+    names = list(ds.primitive.values)
     fig, axes = plt.subplots(2, len(names), figsize=(3.2 * len(names), 6))
     for k, n in enumerate(names):
-        a = lib.gaits[n].sample(200)
+        a = ds.loop.sel(primitive=n).values
         axes[0, k].plot(a[:, 0], a[:, 1])
-        axes[0, k].plot(*lib.home, "k+")
+        axes[0, k].plot(*ds.home.values, "k+")
         axes[0, k].set_title(n, fontsize=9)
         axes[0, k].set_xlabel("alpha_1")
         axes[0, k].set_ylabel("alpha_2")
-        G = [np.eye(4)]
-        M = lib.cycle_motion(n)
-        for _ in range(cycles):
-            G.append(G[-1] @ M)
-        # rotation vector after n cycles, unwrapped (the angle accumulates past pi)
-        w = _unwrapped_rotation_vectors(np.array(G)[:, :3, :3])
+        w = ds.rotation_vector.sel(primitive=n).values
         for j, lab in enumerate("xyz"):
-            axes[1, k].plot(np.arange(cycles + 1), w[:, j], "o-", ms=3, label=f"theta_{lab}")
+            axes[1, k].plot(ds.cycle.values, w[:, j], "o-", ms=3, label=f"theta_{lab}")
         axes[1, k].set_xlabel("cycles")
         axes[1, k].set_ylabel("rotation vector, unwrapped [rad]")
         axes[1, k].legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(out / "fig3_6-3_8.png", dpi=100)
-    plt.close(fig)
+    return {"fig3_6-3_8.png": PlotResult(fig, tuple(axes.ravel()))}
+
+
+def tables_fig3_6_8(ds: xr.Dataset) -> dict[str, str]:
+    """The calibration (per-cycle twist, angle, purity, translation) as a table."""
+    from geoswim.report.stages import table_html
+
+    df = (
+        ds.twist.to_dataframe()
+        .unstack("component")["twist"]
+        .join(ds[["angle", "purity", "translation"]].to_dataframe())
+    )
+    return {"rotation_calibration.html": table_html(df)}
+
+
+def verdict_fig3_6_8(ds: xr.Dataset) -> ItemResult:
+    """Each thesis rotation gait against 'decoupled, about one body axis'."""
     one = ds.sel(scale=1.0)
     rows = {
-        n: {
+        str(n): {
             "per_cycle_twist": one.twist.sel(primitive=n).values.round(5).tolist(),
             "angle_rad": float(one.angle.sel(primitive=n)),
             "purity": float(one.purity.sel(primitive=n)),
         }
-        for n in names
+        for n in ds.primitive.values
     }
     txt = "; ".join(
         f"{n}: {r['angle_rad']:.3g} rad/cycle (purity {r['purity']:.3f})" for n, r in rows.items()
     )
+    usable = {
+        n: rows[n]["angle_rad"] >= MIN_ANGLE and rows[n]["purity"] >= MIN_PURITY
+        for n in THESIS_ROTATIONS
+    }
     return ItemResult(
         thesis=(
             "each rotation gait (Eq. 3.23-3.25) is decoupled from the others and turns the "
             "swimmer about one body axis; executed in sequence they reach any orientation"
         ),
         geoswim=f"per home-based cycle at scale 1 (RFT drag): {txt}",
+        verdict="reproduced" if all(usable.values()) else "differs",
+        check=(
+            f"each of Eq. 3.23-3.25's gaits turns by at least {MIN_ANGLE:g} rad per cycle with "
+            f"purity >= {MIN_PURITY:g} (share of its rotation about one axis): "
+            + ", ".join(f"{n} {'yes' if ok else 'no'}" for n, ok in usable.items())
+        ),
         difference=(
             "rotate-y (Eq. 3.24) is a fast, pure roll; the figure-eights rotate-x "
             "(Eq. 3.23) and rotate-z (Eq. 3.25) turn by under 1e-3 rad per cycle with "
@@ -102,55 +153,124 @@ def fig3_6_8(out: Path, quick: bool) -> ItemResult:
             "so their contributions cancel. The ellipses (Eq. P.1, docs/planning.md) "
             "sit where the x or z curvature is large and one-signed."
         ),
-        files=["fig3_6-3_8.png", "rotation_calibration.csv"],
         data=rows,
     )
 
 
-@item("fig3.9")
-def fig3_9(out: Path, quick: bool) -> ItemResult:
-    import matplotlib.pyplot as plt
+staged_item(
+    "fig3.6-3.8",
+    compute=compute_fig3_6_8,
+    figures=figures_fig3_6_8,
+    tables=tables_fig3_6_8,
+    verdict=verdict_fig3_6_8,
+    dpi=100,
+)
 
+#: "predominantly along X_W": the net motion within this angle of X_W.
+FIG3_9_MAX_DEG = 10.0
+SVD = ("literal", "centred")
+
+
+def _acos_deg(c: Any) -> float:
+    """The angle [deg] whose cosine is ``c`` (clipped to [-1, 1])."""
+    return float(np.degrees(np.arccos(np.clip(c, -1, 1))))
+
+
+def compute_fig3_9(quick: bool) -> xr.Dataset:
+    """200 cycles of the translation gait from ``R_des = V^-1`` (Sec. 3.4.3), ``V`` from the
+    SVD of the first 100 cycles' positions, literal and centred: paths, net directions, the
+    averaged frame's first column and the per-cycle screw axis."""
     chain = swimmer3d()
     gait = get_gait("translation")
     steps = 40 if quick else 100
     base = simulate_gait(chain, gait, cycles=100, steps_per_cycle=steps)  # Sec. 3.4.3: N = 100
     M = base.g[steps]  # one cycle from the identity
     screw, turns = screw_direction(M), 100 * np.linalg.norm(SE3.log(M)[3:]) / (2 * np.pi)
-    fig = plt.figure(figsize=(11, 5))
-    data = {}
-    for k, centred in enumerate((False, True), 1):
+    v1, direction, svd200, paths, bl = [], [], [], [], []
+    for centred in (False, True):
         frame = averaged_frame(base.positions, centred=centred)
         R = r_des(frame.V)
         tr = simulate_gait(
             chain, gait, cycles=200, steps_per_cycle=steps, g0=SE3.from_rp(R, np.zeros(3))
         )
-        d = tr.direction
-        ang = float(np.degrees(np.arccos(np.clip(d[0], -1, 1))))
-        v1 = averaged_frame(tr.positions, centred=centred).direction
-        data["centred" if centred else "literal"] = {
-            "v1": frame.direction,
+        v1.append(frame.direction)
+        direction.append(tr.direction)
+        svd200.append(averaged_frame(tr.positions, centred=centred).direction)
+        paths.append(tr.positions / chain.body_length)
+        bl.append(tr.displacement_body_lengths)
+    return xr.Dataset(
+        {
+            "v1": (("svd", "axis"), np.stack(v1), {"long_name": "first column of V (100 cycles)"}),
+            "net_direction": (("svd", "axis"), np.stack(direction)),
+            "svd_direction_200": (("svd", "axis"), np.stack(svd200)),
+            "screw_axis": (("axis",), screw),
+            "displacement_body_lengths": (("svd",), bl, {"units": "link_length"}),
+            "position": (("svd", "time", "axis"), np.stack(paths), {"units": "link_length"}),
+            "helix_turns_in_100_cycles": ((), float(turns), {"units": "1"}),
+        },
+        coords={"svd": list(SVD), "axis": list("xyz"), "time": ("time", tr.t, {"units": "s"})},
+        attrs={"swimmer": chain.name, "gait": gait.name, "cycles": 200},
+    )
+
+
+def _path3d(ax, p: np.ndarray, label: str) -> list:
+    """A 3D path in body lengths on cubic axes (as ``kinematic.plot.plot_trajectory``)."""
+    lines = ax.plot(p[:, 0], p[:, 1], p[:, 2], lw=0.8, label=label)
+    ax.scatter(*p[0], color="k", s=10)
+    span = np.ptp(p, axis=0).max() / 2 or 1.0
+    mid = (p.max(0) + p.min(0)) / 2
+    for setter, m in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), mid, strict=True):
+        setter(m - span, m + span)
+    for setter, c in zip((ax.set_xlabel, ax.set_ylabel, ax.set_zlabel), "xyz", strict=True):
+        setter(f"{c} [body lengths]")
+    return list(lines)
+
+
+def _fig3_9_rows(ds: xr.Dataset) -> dict:
+    data: dict = {}
+    screw = ds.screw_axis.values
+    for k in SVD:
+        s = ds.sel(svd=k)
+        d = s.net_direction.values
+        ang = _acos_deg(d[0])
+        bl = float(s.displacement_body_lengths)
+        data[k] = {
+            "v1": s.v1.values,
             "net_direction_200": d,
             "angle_to_XW_deg": ang,
-            "svd_direction_200_angle_to_XW_deg": float(
-                np.degrees(np.arccos(np.clip(v1[0], -1, 1)))
-            ),
-            "v1_to_screw_axis_deg": float(
-                np.degrees(np.arccos(np.clip(frame.direction @ screw, -1, 1)))
-            ),
-            "displacement_BL": tr.displacement_body_lengths,
-            "lateral_miss_BL": tr.displacement_body_lengths * float(np.sin(np.radians(ang))),
+            "svd_direction_200_angle_to_XW_deg": _acos_deg(s.svd_direction_200.values[0]),
+            "v1_to_screw_axis_deg": _acos_deg(s.v1.values @ screw),
+            "displacement_BL": bl,
+            "lateral_miss_BL": bl * float(np.sin(np.radians(ang))),
         }
+    return data
+
+
+def figures_fig3_9(ds: xr.Dataset) -> dict[str, PlotResult]:
+    """Both 200-cycle runs in 3D, titled with their angle to X_W."""
+    import matplotlib.pyplot as plt
+
+    rows = _fig3_9_rows(ds)
+    fig = plt.figure(figsize=(11, 5))
+    axes, lines = [], []
+    for k, name in enumerate(SVD, 1):
         ax = fig.add_subplot(1, 2, k, projection="3d")
-        tr.plot(ax=ax)
+        lines += _path3d(ax, ds.position.sel(svd=name).values, str(ds.attrs["gait"]))
         ax.set_title(
-            f"{'centred' if centred else 'literal'} SVD: net motion {ang:.1f} deg from X_W",
+            f"{name} SVD: net motion {rows[name]['angle_to_XW_deg']:.1f} deg from X_W",
             fontsize=9,
         )
-    fig.savefig(out / "fig3_9.png", dpi=100, bbox_inches="tight")
-    plt.close(fig)
+        axes.append(ax)
+    return {"fig3_9.png": PlotResult(fig, tuple(axes), tuple(lines))}
+
+
+def verdict_fig3_9(ds: xr.Dataset) -> ItemResult:
+    """The literal run's angle to X_W against 'predominantly along X_W'."""
+    data = _fig3_9_rows(ds)
     lit, cen = data["literal"], data["centred"]
-    data["helix_turns_in_100_cycles"] = float(turns)
+    turns = float(ds.helix_turns_in_100_cycles)
+    data["helix_turns_in_100_cycles"] = turns
+    ok = lit["angle_to_XW_deg"] <= FIG3_9_MAX_DEG
     return ItemResult(
         thesis="with R_des = V^-1 the translation runs predominantly along X_W",
         geoswim=(
@@ -160,6 +280,11 @@ def fig3_9(out: Path, quick: bool) -> ItemResult:
             f"{lit['svd_direction_200_angle_to_XW_deg']:.1f} deg); centred SVD: "
             f"{cen['angle_to_XW_deg']:.1f} deg ({cen['svd_direction_200_angle_to_XW_deg']:.1f}"
             " deg). BL is one link length L (Eq. 3.21)"
+        ),
+        verdict="reproduced" if ok else "differs",
+        check=(
+            f"'predominantly along X_W': the net motion of the literal reading within "
+            f"{FIG3_9_MAX_DEG:g} deg of X_W ({lit['angle_to_XW_deg']:.1f} deg)"
         ),
         difference=(
             f"not reproduced: the run from V^-1 does not point along X_W; the lateral "
@@ -174,49 +299,83 @@ def fig3_9(out: Path, quick: bool) -> ItemResult:
             "run also deviates from the axis by the helix radius. The planner aims "
             "the chord of the exact run instead (docs/planning.md)."
         ),
-        files=["fig3_9.png"],
         data=data,
     )
 
 
-@item("fig3.12")
-def fig3_12(out: Path, quick: bool) -> ItemResult:
-    import matplotlib.pyplot as plt
+staged_item(
+    "fig3.9", compute=compute_fig3_9, figures=figures_fig3_9, verdict=verdict_fig3_9, dpi=100
+)
 
-    L = 0.07
+FIG3_12_LINK_M = 0.07
+FIG3_12_DRAGS: tuple[Literal["rft", "thesis"], ...] = ("rft", "thesis")
+
+
+def compute_fig3_12(quick: bool) -> xr.Dataset:
+    """236 cycles of the translation gait with 7 cm links aimed along Y_W (``R_des = B V^T``,
+    ``V`` from the first 100 cycles), with derived RFT drag and the thesis's K: positions [cm]
+    and the averaged frame's miss of the per-cycle screw axis."""
     steps = 30 if quick else 100
     gait = get_gait("translation")
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4.5))
-    data = {}
-    for ax, drag in zip(axes, ("rft", "thesis"), strict=True):
-        chain = swimmer3d(link_length=L, drag=drag)
+    paths, miss = [], []
+    for drag in FIG3_12_DRAGS:
+        chain = swimmer3d(link_length=FIG3_12_LINK_M, drag=drag)
         base = simulate_gait(chain, gait, cycles=100, steps_per_cycle=steps)
         frame = averaged_frame(base.positions)
         R = r_des(frame.V, (0.0, 1.0, 0.0))  # along the tank, Y_W
-        miss = float(
-            np.degrees(np.arccos(np.clip(frame.direction @ screw_direction(base.g[steps]), -1, 1)))
-        )
+        miss.append(_acos_deg(frame.direction @ screw_direction(base.g[steps])))
         tr = simulate_gait(
             chain, gait, cycles=236, steps_per_cycle=steps, g0=SE3.from_rp(R, np.zeros(3))
         )
-        p = tr.positions * 100
+        paths.append(tr.positions * 100)
+    return xr.Dataset(
+        {
+            "position": (("drag", "time", "axis"), np.stack(paths), {"units": "cm"}),
+            "v1_to_screw_axis": (("drag",), miss, {"units": "deg"}),
+        },
+        coords={
+            "drag": list(FIG3_12_DRAGS),
+            "time": ("time", tr.t, {"units": "s"}),
+            "axis": list("xyz"),
+        },
+        attrs={"link_length_m": FIG3_12_LINK_M, "cycles": 236, "gait": gait.name},
+    )
+
+
+def _fig3_12_rows(ds: xr.Dataset) -> dict:
+    data = {}
+    for drag in FIG3_12_DRAGS:
+        p = ds.position.sel(drag=drag).values
+        dist = float(np.linalg.norm(p[-1]))
+        data[drag] = {
+            "extent_cm_xyz": np.ptp(p, axis=0),
+            "displacement_cm": dist,
+            "end_cm": p[-1],
+            "v1_to_screw_axis_deg": float(ds.v1_to_screw_axis.sel(drag=drag)),
+            "angle_to_YW_deg": _acos_deg(p[-1, 1] / dist),
+        }
+    return data
+
+
+def figures_fig3_12(ds: xr.Dataset) -> dict[str, PlotResult]:
+    """Side views (Y_W, Z_W) of both runs."""
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.5))
+    for ax, drag in zip(axes, FIG3_12_DRAGS, strict=True):
+        p = ds.position.sel(drag=drag).values
         ax.plot(p[:, 1], p[:, 2], lw=0.8)
         ax.set_xlabel("Y_W [cm]")
         ax.set_ylabel("Z_W [cm]")
         ax.set_aspect("equal", adjustable="datalim")
         ax.set_title(f"side view, drag = {drag}, T = 236 s", fontsize=9)
-        ext = np.ptp(p, axis=0)
-        dist = float(np.linalg.norm(p[-1]))
-        data[drag] = {
-            "extent_cm_xyz": ext,
-            "displacement_cm": dist,
-            "end_cm": p[-1],
-            "v1_to_screw_axis_deg": miss,
-            "angle_to_YW_deg": float(np.degrees(np.arccos(np.clip(p[-1, 1] / dist, -1, 1)))),
-        }
     fig.tight_layout()
-    fig.savefig(out / "fig3_12.png", dpi=100)
-    plt.close(fig)
+    return {"fig3_12.png": PlotResult(fig, tuple(axes))}
+
+
+def verdict_fig3_12(ds: xr.Dataset) -> ItemResult:
+    """The simulated side only: the robot's tracked data are not available."""
+    data = _fig3_12_rows(ds)
     r, t = data["rft"], data["thesis"]
     ib = int(np.argmax(np.abs(r["end_cm"])))
     big = float(r["end_cm"][ib])
@@ -237,6 +396,11 @@ def fig3_12(out: Path, quick: bool) -> ItemResult:
                 for lab, d in (("RFT drag", r), ("thesis K", t))
             )
         ),
+        verdict="unchecked",
+        check=(
+            "the figure compares the robot's tracked path with simulation; the tracked data "
+            "were not published, so the comparison cannot be redone"
+        ),
         difference=(
             "only the simulated side is shown: the robot's tracked trajectory is not "
             f"available. The RFT run misses Y_W by {r['angle_to_YW_deg']:.1f} deg "
@@ -253,6 +417,10 @@ def fig3_12(out: Path, quick: bool) -> ItemResult:
             "with the robot cannot be redone. Buoyancy and non-slender links, which "
             "the thesis blames for the differences, are not modelled."
         ),
-        files=["fig3_12.png"],
         data=data,
     )
+
+
+staged_item(
+    "fig3.12", compute=compute_fig3_12, figures=figures_fig3_12, verdict=verdict_fig3_12, dpi=100
+)

@@ -3,6 +3,8 @@ parts (:mod:`geoswim.report.stages`)."""
 
 from __future__ import annotations
 
+from typing import Literal
+
 import numpy as np
 import xarray as xr
 
@@ -13,7 +15,7 @@ from geoswim.kinematic.simulate import simulate_gait
 from geoswim.report.core import ItemResult
 from geoswim.report.stages import compare, staged_item
 
-DRAGS = ("rft", "thesis")
+DRAGS: tuple[Literal["rft", "thesis"], ...] = ("rft", "thesis")
 THESIS_BL = 13.0  # body lengths after 200 cycles (Eq. 3.21)
 THESIS_RTOL = 0.1  # "about 13": within 10 %
 

@@ -5,9 +5,9 @@ An item registered with :func:`staged_item` is three functions:
 * ``compute(quick) -> xarray.Dataset``: the numbers, labelled, with units in the variables'
   ``attrs``; written as ``<item>.nc`` by xarray's own netCDF writer (atomically, through
   :func:`geoswim.core.files.atomic_path`);
-* ``figures(ds) -> {file name: PlotResult}``: the figures drawn from that Dataset alone (and,
-  optionally, ``tables(ds) -> {file name: HTML}``: tables the page embeds, made from it by
-  pandas);
+* ``figures(ds) -> {file name: PlotResult}``: the figures drawn from that Dataset alone
+  (``None`` for an item that is a table), and optionally ``tables(ds) -> {file name: HTML}``:
+  the tables the page embeds, made from it;
 * ``verdict(ds) -> ItemResult``: the thesis's statement beside what the Dataset shows, the
   difference, its explanation and the verdict against a stated tolerance (:func:`compare`).
 
@@ -64,7 +64,7 @@ def staged_item(
     name: str,
     *,
     compute: Callable[[bool], xr.Dataset],
-    figures: Callable[[xr.Dataset], Mapping[str, PlotResult]],
+    figures: Callable[[xr.Dataset], Mapping[str, PlotResult]] | None,
     verdict: Callable[[xr.Dataset], ItemResult],
     tables: Callable[[xr.Dataset], Mapping[str, str]] | None = None,
     title: str | None = None,
@@ -82,7 +82,7 @@ def staged_item(
         with xr.open_dataset(out / nc, engine="h5netcdf") as saved:
             ds = saved.load()
         files = []
-        for file_name, fig in figures(ds).items():
+        for file_name, fig in (figures(ds) if figures is not None else {}).items():
             fig.save(out / file_name, dpi=dpi)
             plt.close(fig.figure)
             files.append(file_name)
