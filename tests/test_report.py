@@ -152,3 +152,27 @@ def test_each_staged_item_data_file_reopens_with_the_page_values(report):
     curl = opened["fig3.4"]["net_motion"].sel(prediction="curl")
     err = np.abs(curl - sim).max("component").values
     np.testing.assert_array_equal(summary["items"]["fig3.4"]["data"]["err_curl"], err)
+
+
+def test_every_item_states_its_verdict_and_the_page_counts_them(report):
+    from geoswim.report import ITEMS
+    from geoswim.report.page import VERDICTS
+
+    _, summary, html, _, _ = report
+    import geoswim.report.items  # noqa: F401  (registers the items)
+
+    assert set(summary["items"]) == set(ITEMS)
+    verdicts = {n: r["verdict"] for n, r in summary["items"].items()}
+    for name, r in summary["items"].items():
+        assert r["verdict"] in VERDICTS, name
+        assert r["check"].strip(), name
+        if r["verdict"] == "differs":
+            assert r["explanation"].strip(), name
+        assert f'id="{name}" data-verdict="{r["verdict"]}"' in html
+    shown = {
+        k: int(n)
+        for k, n in re.findall(r'<div class="count" [^>]*data-verdict="(\w+)"><b>(\d+)</b>', html)
+    }
+    expected = {k: list(verdicts.values()).count(k) for k in VERDICTS}
+    expected["unchecked"] += len(summary["missing"])
+    assert shown == expected

@@ -10,56 +10,80 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from PIL import Image
+import xarray as xr
 
 from browser_support import launch_browser
-from geoswim.report import ITEMS, MISSING, ItemResult, item, reproduce
+from geoswim.core.plotting import PlotResult
+from geoswim.report import ITEMS, MISSING, ItemResult, reproduce, staged_item
+from geoswim.report.page import summary_counts
 
 SHOTS = os.environ.get("GEOSWIM_SCREENSHOTS")
 WIDE = "x" * 300  # an unbreakable word: must wrap, not widen the page
 
 
-def _png(path: Path, w: int, h: int) -> None:
+def _figure(w: int, h: int) -> PlotResult:
+    """A colour-gradient figure of ``w`` x ``h`` pixels at 100 dpi."""
+    import matplotlib.pyplot as plt
+
+    fig = plt.figure(figsize=(w / 100, h / 100))
+    ax = fig.add_axes((0, 0, 1, 1))
     y, x = np.mgrid[0:h, 0:w]
-    rgb = np.stack([x * 255 // w, y * 255 // h, np.full_like(x, 128)], -1).astype(np.uint8)
-    Image.fromarray(rgb).save(path)
+    ax.imshow(np.stack([x / w, y / h, np.full_like(x, 0.5, dtype=float)], -1))
+    ax.set_axis_off()
+    return PlotResult(fig, (ax,))
+
+
+def _value(quick: bool) -> xr.Dataset:
+    return xr.Dataset({"value": ((), 1.0, {"units": "BL"})})
 
 
 @pytest.fixture(scope="module")
 def report(tmp_path_factory):
     out = tmp_path_factory.mktemp("page")
     names = ["test-agree", "test-differ", "test-verdict"]
-
-    @item(names[0], "Fig. T.1: an item geoswim reproduces")
-    def agree(out_dir: Path, quick: bool) -> ItemResult:
-        _png(out_dir / "t1.png", 1800, 700)  # wider than any screen
-        (out_dir / "t1.csv").write_text("a,b\n1,2\n")
-        return ItemResult(thesis="1.0", geoswim="1.0", files=["t1.png", "t1.csv"])
-
-    @item(names[1], "Fig. T.2: an item that differs, with a wide table")
-    def differ(out_dir: Path, quick: bool) -> ItemResult:
-        _png(out_dir / "t2a.png", 900, 500)
-        _png(out_dir / "t2b.png", 400, 400)
-        cells = "".join(f"<td>{k * 1.2345678:.6f}</td>" for k in range(40))
-        (out_dir / "t2.html").write_text(f"<table><tr>{cells}</tr></table>")
-        return ItemResult(
+    staged_item(
+        names[0],
+        title="Fig. T.1: an item geoswim reproduces",
+        compute=_value,
+        figures=lambda ds: {"t1.png": _figure(1800, 700)},  # wider than any screen
+        verdict=lambda ds: ItemResult(
+            thesis="1.0",
+            geoswim=f"{float(ds.value):.1f}",
+            verdict="reproduced",
+            check="equal to the thesis's 1.0",
+        ),
+        dpi=100,
+    )
+    cells = "".join(f"<td>{k * 1.2345678:.6f}</td>" for k in range(40))
+    staged_item(
+        names[1],
+        title="Fig. T.2: an item that differs, with a wide table",
+        compute=_value,
+        figures=lambda ds: {"t2a.png": _figure(900, 500), "t2b.png": _figure(400, 400)},
+        tables=lambda ds: {"t2.html": f"<table><tr>{cells}</tr></table>"},
+        verdict=lambda ds: ItemResult(
             thesis="13 BL",
             geoswim=f"3.2 BL {WIDE}",
+            verdict="differs",
+            check="within 10 % of 13 BL",
             difference="a quarter of it",
             explanation="a drag matrix without coupling",
-            files=["t2a.png", "t2b.png", "t2.html"],
-        )
-
-    @item(names[2], "Fig. T.3: an item with a stated verdict")
-    def stated(out_dir: Path, quick: bool) -> ItemResult:
-        return ItemResult(
+        ),
+        dpi=100,
+    )
+    staged_item(
+        names[2],
+        title="Fig. T.3: an item with a stated verdict",
+        compute=_value,
+        figures=None,
+        verdict=lambda ds: ItemResult(
             thesis="robot data",
             geoswim="simulated side only",
-            difference="the experiment is not available",
             verdict="unchecked",
             check="the robot's measurements are not published",
-        )
-
+            difference="the experiment is not available",
+        ),
+    )
     try:
         summary = reproduce(out, quick=True, only=names, progress=lambda s: None)
     finally:
@@ -134,3 +158,30 @@ def test_report_sections_carry_claim_value_difference_explanation(report):
     assert '<div class="table-wrap"><table>' in section
     assert '<a href="t2.html">t2.html</a>' in section
     assert 'data-verdict="unchecked"' in html[html.index('id="test-verdict"') - 80 :]
+
+
+def test_report_counts_are_the_verdicts(report):
+    _, summary = report
+    counts = summary_counts(summary)
+    assert counts == {"reproduced": 1, "differs": 1, "unchecked": 1 + len(summary["missing"])}
+    assert [r["verdict"] for r in summary["items"].values()] == [
+        "reproduced",
+        "differs",
+        "unchecked",
+    ]
+
+
+@pytest.mark.parametrize(
+    ("verdict", "check", "explanation", "message"),
+    [
+        ("", "a tolerance", "", "is not one of"),
+        ("agrees", "a tolerance", "", "is not one of"),
+        ("reproduced", " ", "", "needs its check"),
+        ("differs", "a tolerance", "", "needs an explanation"),
+    ],
+)
+def test_item_result_refuses_a_missing_or_unknown_verdict(verdict, check, explanation, message):
+    from geoswim.core.errors import GeoswimError
+
+    with pytest.raises(GeoswimError, match=message):
+        ItemResult(thesis="1", geoswim="1", verdict=verdict, check=check, explanation=explanation)

@@ -18,7 +18,7 @@ from geoswim.core.validate import choice
 from geoswim.report.page import VERDICTS, render_page
 from geoswim.report.titles import THESIS_TITLES
 
-__all__ = ["ITEMS", "MISSING", "ItemResult", "item", "register", "reproduce"]
+__all__ = ["ITEMS", "MISSING", "ItemResult", "register", "reproduce"]
 
 
 @dataclass(kw_only=True)
@@ -33,16 +33,14 @@ class ItemResult:
 
     thesis: str
     geoswim: str
-    verdict: str = ""
-    check: str = ""
+    verdict: str
+    check: str
     difference: str = ""
     explanation: str = ""
     files: list[str] = field(default_factory=list)
     data: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
-        if not self.verdict:  # legacy single-function items: the page decides
-            return
         if self.verdict not in VERDICTS:
             raise GeoswimError(
                 f"report verdict {self.verdict!r} is not one of {', '.join(VERDICTS)}"
@@ -71,16 +69,6 @@ def register(name: str, run: Callable[[Path, bool], ItemResult], title: str | No
     MISSING.pop(name, None)
 
 
-def item(name: str, title: str | None = None) -> Callable[[Any], Any]:
-    """Register a single-function report item ``fn(out_dir, quick) -> ItemResult``."""
-
-    def deco(fn: Callable[[Path, bool], ItemResult]) -> Callable[[Path, bool], ItemResult]:
-        register(name, fn, title)
-        return fn
-
-    return deco
-
-
 def reproduce(
     out: Path,
     *,
@@ -104,7 +92,8 @@ def reproduce(
     results: dict[str, dict[str, Any]] = {}
     order = {n: k for k, (n, _) in enumerate(_items.THESIS_ITEMS)}
     names = sorted(
-        (n for n in ITEMS if only is None or n in only), key=lambda n: order.get(n, len(order))
+        (n for n in ITEMS if only is None or n in only),
+        key=lambda n: order.get(n, len(order)),
     )
     for k, name in enumerate(names, 1):
         title, fn = ITEMS[name]
@@ -112,7 +101,11 @@ def reproduce(
         t0 = time.perf_counter()
         with staged_files(out) as stage:  # a failed or killed item leaves the old files
             res = fn(stage, quick)
-        results[name] = {"title": title, "seconds": time.perf_counter() - t0, **asdict(res)}
+        results[name] = {
+            "title": title,
+            "seconds": time.perf_counter() - t0,
+            **asdict(res),
+        }
     summary = {
         "quick": quick,
         "geoswim_version": __version__,

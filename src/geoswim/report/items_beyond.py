@@ -1,20 +1,23 @@
 """Report items beyond the thesis: optimal gaits of the Purcell swimmer on its curvature map,
 the 3D swimmer's optimised pure motions against the thesis's gaits (Eq. 3.19-3.25), and
-planning with the optimised translation."""
+planning with the optimised translation, each in three parts (:mod:`geoswim.report.stages`).
+None has a thesis value to compare with, so their verdict is "unchecked"."""
 
 from __future__ import annotations
 
-import json
-from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
+import pandas as pd
+import xarray as xr
 
-from geoswim.gaits import NAMED_GAITS
+from geoswim.core.plotting import PlotResult
+from geoswim.gaits import NAMED_GAITS, FourierGait
 from geoswim.kinematic.bodies import purcell, swimmer3d
 from geoswim.kinematic.metric import evaluate_gait
 from geoswim.kinematic.optimize import optimize_gait
-from geoswim.report.core import ItemResult, item
+from geoswim.report.core import ItemResult
+from geoswim.report.stages import staged_item, table_html
 
 _PUBLISHED = (
     "Tam and Hosoi (PRL 2007) optimise Fourier strokes of Purcell's swimmer (equal links, "
@@ -27,81 +30,181 @@ _PUBLISHED = (
     "efficiency) differ from geoswim's RFT with c_n = 2 c_t and the power-metric "
     "efficiency, so only the shapes of the optima are compared, not their values."
 )
+_BEYOND = "beyond the thesis: it gives no value to compare with"
+
+OBJECTIVES = ("displacement", "efficiency", "pure translation")
+COLOURS = ("k", "tab:green", "tab:purple")
 
 
-def _coeffs(g) -> dict:
-    return {"offset": g.offset.tolist(), "cos": g.cos.tolist(), "sin": g.sin.tolist()}
-
-
-@item("beyond.purcell", "Beyond the thesis: optimal Purcell gaits on the curvature map")
-def purcell_optima(out: Path, quick: bool) -> ItemResult:
-    import matplotlib.pyplot as plt
-
+def compute_purcell(quick: bool) -> xr.Dataset:
+    """Purcell's swimmer (three links of 1/3, c_n = 2 c_t): the Fourier gaits of most
+    displacement, best efficiency and most pure translation, their net motion per cycle (in
+    total lengths), efficiency, path length and optimiser effort, over its curvature map."""
     from geoswim.kinematic.geometry.curvature import curvature_grid
-    from geoswim.kinematic.geometry.plot import plot_curvature
 
     chain = purcell(1 / 3)
     kw: dict[str, Any] = (
         {"order": 1, "starts": 1, "max_iterations": 5} if quick else {"order": 4, "starts": 8}
     )
-    runs = {
-        "displacement": optimize_gait(chain, objective="displacement", length_unit="total", **kw),
-        "efficiency": optimize_gait(chain, objective="efficiency", length_unit="total", **kw),
-        "pure translation": optimize_gait(chain, max_rotation=1e-3, length_unit="total", **kw),
-    }
+    runs = [
+        optimize_gait(chain, objective="displacement", length_unit="total", **kw),
+        optimize_gait(chain, objective="efficiency", length_unit="total", **kw),
+        optimize_gait(chain, max_rotation=1e-3, length_unit="total", **kw),
+    ]
     ds = curvature_grid(chain, 15 if quick else 61)
-    plot = plot_curvature(ds.sel(component=["x"]), gaits=[r.gait for r in runs.values()])  # type: ignore[misc]
-    ax = plot.axes[0]
-    for line, colour in zip(ax.lines, ("k", "tab:green", "tab:purple"), strict=True):
-        line.set_color(colour)
-    ax.legend(ax.lines, list(runs), loc="lower left", fontsize=7, framealpha=0.8)
-    plot.save(out / "beyond_purcell.png", dpi=110)
-    plt.close(plot.figure)
-    data: dict[str, dict[str, Any]] = {}
-    for name, r in runs.items():
-        ev = r.evaluation
-        data[name] = {
-            "displacement_per_cycle_total_length": np.asarray(ev.displacement_per_cycle),
-            "efficiency_total_length": ev.efficiency,
-            "path_length": ev.path_length,
-            "coefficients": _coeffs(r.gait),
-            "n_simulations": r.n_simulations,
-            "n_gradients": r.n_gradients,
-            "seconds": r.seconds,
-        }
-    (out / "beyond_purcell.json").write_text(
-        json.dumps(
-            {
-                k: {
-                    **v,
-                    "displacement_per_cycle_total_length": v[
-                        "displacement_per_cycle_total_length"
-                    ].tolist(),
-                }
-                for k, v in data.items()
-            },
-            indent=1,
+    gaits = [cast(FourierGait, r.gait) for r in runs]
+    return (
+        ds.assign(
+            displacement_per_cycle_total_length=(
+                ("objective", "motion"),
+                np.stack([np.asarray(r.evaluation.displacement_per_cycle) for r in runs]),
+                {"units": "total length (x, y), rad (theta)"},
+            ),
+            efficiency_total_length=(
+                ("objective",),
+                [r.evaluation.efficiency for r in runs],
+                {"units": "total length / sqrt(J s)"},
+            ),
+            path_length=(
+                ("objective",),
+                [r.evaluation.path_length for r in runs],
+                {"units": "rad"},
+            ),
+            n_simulations=(("objective",), [r.n_simulations for r in runs]),
+            n_gradients=(("objective",), [r.n_gradients for r in runs]),
+            seconds=(("objective",), [r.seconds for r in runs], {"units": "s"}),
+            gait_offset=(
+                ("objective", "joint"),
+                np.stack([g.offset for g in gaits]),
+                {"units": "rad"},
+            ),
+            gait_cos=(
+                ("objective", "joint", "harmonic"),
+                np.stack([g.cos for g in gaits]),
+            ),
+            gait_sin=(
+                ("objective", "joint", "harmonic"),
+                np.stack([g.sin for g in gaits]),
+            ),
+            gait_period=(("objective",), [g.period for g in gaits], {"units": "s"}),
         )
+        .assign_coords(
+            objective=list(OBJECTIVES),
+            motion=["x", "y", "theta"],
+            harmonic=np.arange(1, kw["order"] + 1),
+        )
+        .assign_attrs(order=kw["order"], starts=kw["starts"])
     )
-    d, e, p = (data[k] for k in runs)
+
+
+def _purcell_gaits(ds: xr.Dataset) -> list[FourierGait]:
+    return [
+        FourierGait(
+            ds.gait_offset.sel(objective=o).values,
+            ds.gait_cos.sel(objective=o).values,
+            ds.gait_sin.sel(objective=o).values,
+            float(ds.gait_period.sel(objective=o)),
+            "optimal",
+        )
+        for o in OBJECTIVES
+    ]
+
+
+def figures_purcell(ds: xr.Dataset) -> dict[str, PlotResult]:
+    """The three optimal gaits on the x curvature map."""
+    from geoswim.kinematic.geometry.plot import plot_curvature
+
+    plot = plot_curvature(ds.sel(component=["x"]), gaits=_purcell_gaits(ds))
+    ax = plot.axes[0]
+    for line, colour in zip(ax.lines, COLOURS, strict=True):
+        line.set_color(colour)
+    ax.legend(ax.lines, list(OBJECTIVES), loc="lower left", fontsize=7, framealpha=0.8)
+    return {"beyond_purcell.png": plot}
+
+
+def verdict_purcell(ds: xr.Dataset) -> ItemResult:
+    """The optima; the thesis designs gaits by hand only."""
+    data: dict[str, dict[str, Any]] = {}
+    for o in OBJECTIVES:
+        s = ds.sel(objective=o)
+        data[o] = {
+            "displacement_per_cycle_total_length": s.displacement_per_cycle_total_length.values,
+            "efficiency_total_length": float(s.efficiency_total_length),
+            "path_length": float(s.path_length),
+            "n_simulations": int(s.n_simulations),
+            "n_gradients": int(s.n_gradients),
+            "seconds": float(s.seconds),
+        }
+    d, e, p = (data[k] for k in OBJECTIVES)
     return ItemResult(
         thesis="(beyond the thesis) the thesis designs gaits by hand on the curvature maps",
         geoswim=(
             "Purcell, three links of 1/3, c_n = 2 c_t, total length 1, Fourier order "
-            f"{kw['order']}, {kw['starts']} seeded starts: most x-displacement per cycle "
-            f"{d['displacement_per_cycle_total_length'][0]:.4f} (rotating "
+            f"{ds.attrs['order']}, {ds.attrs['starts']} seeded starts: most x-displacement per "
+            f"cycle {d['displacement_per_cycle_total_length'][0]:.4f} (rotating "
             f"{d['displacement_per_cycle_total_length'][2]:.3f} rad per cycle); best efficiency "
             f"{e['efficiency_total_length']:.4f} per sqrt(J s) (displacement "
             f"{e['displacement_per_cycle_total_length'][0]:.4f}); pure translation (rotation "
             f"<= 1e-3 rad): {p['displacement_per_cycle_total_length'][0]:.4f} per cycle"
         ),
+        verdict="unchecked",
+        check=_BEYOND,
         difference="no thesis value: the section goes beyond the thesis",
         explanation=(
             "Exact gradients (chain rule through the connection, discrete Magnus tangent), "
             "sampled shape-validity and once-around constraints, SLSQP. " + _PUBLISHED
         ),
-        files=["beyond_purcell.png", "beyond_purcell.json"],
-        data={k: {kk: vv for kk, vv in v.items() if kk != "coefficients"} for k, v in data.items()},
+        data=data,
+    )
+
+
+staged_item(
+    "beyond.purcell",
+    compute=compute_purcell,
+    figures=figures_purcell,
+    verdict=verdict_purcell,
+    title="Beyond the thesis: optimal Purcell gaits on the curvature map",
+)
+
+AXES6 = ("x", "y", "z", "theta_x", "theta_y", "theta_z")
+
+
+def _pairs() -> list[tuple[str, FourierGait, int]]:
+    from geoswim.kinematic.planning import OPTIMISED_GAITS
+
+    return [
+        ("translation (Eq. 3.19-3.20)", NAMED_GAITS["translation"], 1),
+        ("translation-y-optimal", OPTIMISED_GAITS["translation-y-optimal"], 1),
+        ("rotate-x (Eq. 3.23)", NAMED_GAITS["rotate-x"], 3),
+        ("rotate-x-optimal", OPTIMISED_GAITS["rotate-x-optimal"], 3),
+        ("rotate-y (Eq. 3.24)", NAMED_GAITS["rotate-y"], 4),
+        ("rotate-z (Eq. 3.25)", NAMED_GAITS["rotate-z"], 5),
+        ("rotate-z-optimal", OPTIMISED_GAITS["rotate-z-optimal"], 5),
+    ]
+
+
+def compute_swimmer3d(quick: bool) -> xr.Dataset:
+    """Net motion per cycle (link lengths, rad; body frame) of the thesis's translation and
+    rotation gaits and of the optimised pure motions, with the axis each is meant for."""
+    chain = swimmer3d()
+    pairs = _pairs()
+    d = [
+        np.asarray(
+            evaluate_gait(chain, g, steps_per_cycle=100 if quick else 400).displacement_per_cycle
+        )
+        for _, g, _ in pairs
+    ]
+    return xr.Dataset(
+        {
+            "displacement_per_cycle": (
+                ("gait", "component"),
+                np.stack(d),
+                {"units": "link_length (x, y, z), rad (theta)"},
+            ),
+            "axis": (("gait",), [AXES6[a] for _, _, a in pairs]),
+        },
+        coords={"gait": [n for n, _, _ in pairs], "component": list(AXES6)},
+        attrs={"swimmer": chain.name, "drag": "rft"},
     )
 
 
@@ -112,45 +215,38 @@ def _motion(d: np.ndarray, axis: int) -> tuple[float, float, float]:
     return float(d[axis]), float(np.linalg.norm(rot)), float(np.linalg.norm(trans))
 
 
-@item("beyond.swimmer3d", "Beyond the thesis: pure translation and rotations of the 3D swimmer")
-def swimmer3d_pure(out: Path, quick: bool) -> ItemResult:
-    from geoswim.kinematic.planning import OPTIMISED_GAITS
-
-    chain = swimmer3d()
-    pairs = [
-        ("translation (Eq. 3.19-3.20)", NAMED_GAITS["translation"], 1),
-        ("translation-y-optimal", OPTIMISED_GAITS["translation-y-optimal"], 1),
-        ("rotate-x (Eq. 3.23)", NAMED_GAITS["rotate-x"], 3),
-        ("rotate-x-optimal", OPTIMISED_GAITS["rotate-x-optimal"], 3),
-        ("rotate-y (Eq. 3.24)", NAMED_GAITS["rotate-y"], 4),
-        ("rotate-z (Eq. 3.25)", NAMED_GAITS["rotate-z"], 5),
-        ("rotate-z-optimal", OPTIMISED_GAITS["rotate-z-optimal"], 5),
-    ]
+def _swimmer3d_rows(ds: xr.Dataset) -> dict[str, dict[str, Any]]:
     rows = {}
-    for name, gait, axis in pairs:
-        d = np.asarray(
-            evaluate_gait(chain, gait, steps_per_cycle=100 if quick else 400).displacement_per_cycle
-        )
-        along, rot, trans = _motion(d, axis)
-        rows[name] = {
-            "axis": ("x", "y", "z", "theta_x", "theta_y", "theta_z")[axis],
+    for name in ds.gait.values:
+        d = ds.displacement_per_cycle.sel(gait=name).values
+        axis = str(ds.axis.sel(gait=name).values)
+        along, rot, trans = _motion(d, AXES6.index(axis))
+        rows[str(name)] = {
+            "axis": axis,
             "motion_per_cycle": along,
             "leak_rotation_rad": rot,
             "leak_translation_link_lengths": trans,
             "displacement_per_cycle": d.tolist(),
         }
-    html = [
-        "<table><tr><th>gait</th><th>axis</th><th>motion/cycle</th>"
-        "<th>rotation leak [rad]</th><th>translation leak [L]</th></tr>"
-    ]
-    for name, r in rows.items():
-        html.append(
-            f"<tr><td>{name}</td><td>{r['axis']}</td><td>{r['motion_per_cycle']:.4g}</td>"
-            f"<td>{r['leak_rotation_rad']:.3g}</td>"
-            f"<td>{r['leak_translation_link_lengths']:.3g}</td></tr>"
-        )
-    (out / "beyond_swimmer3d.html").write_text("".join(html) + "</table>")
-    (out / "beyond_swimmer3d.json").write_text(json.dumps(rows, indent=1))
+    return rows
+
+
+def tables_swimmer3d(ds: xr.Dataset) -> dict[str, str]:
+    """Motion along each gait's axis and the leakage besides it."""
+    df = pd.DataFrame(_swimmer3d_rows(ds)).T.drop(columns="displacement_per_cycle")
+    df = df.rename(
+        columns={
+            "motion_per_cycle": "motion/cycle",
+            "leak_rotation_rad": "rotation leak [rad]",
+            "leak_translation_link_lengths": "translation leak [L]",
+        }
+    ).rename_axis("gait")
+    return {"beyond_swimmer3d.html": table_html(df)}
+
+
+def verdict_swimmer3d(ds: xr.Dataset) -> ItemResult:
+    """The optimised motions beside the thesis's gaits."""
+    rows = _swimmer3d_rows(ds)
     t, to = rows["translation (Eq. 3.19-3.20)"], rows["translation-y-optimal"]
     tx, ty, tz = (rows[f"rotate-{a} (Eq. 3.2{k})"] for a, k in (("x", 3), ("y", 4), ("z", 5)))
     rx, rz = rows["rotate-x-optimal"], rows["rotate-z-optimal"]
@@ -165,6 +261,8 @@ def swimmer3d_pure(out: Path, quick: bool) -> ItemResult:
             f"{t['motion_per_cycle']:.4f} L along y with {t['leak_rotation_rad']:.3g} rad "
             "rotation per cycle; rotations in the table (links L, RFT c_n = 2 c_t)"
         ),
+        verdict="unchecked",
+        check=_BEYOND + " (the thesis's own gaits are checked in fig3.5 and fig3.6-3.8)",
         difference=(
             f"the optimised x and z rotations turn {rx['motion_per_cycle']:.3f} and "
             f"{rz['motion_per_cycle']:.3f} rad per cycle, leaking at most "
@@ -181,24 +279,72 @@ def swimmer3d_pure(out: Path, quick: bool) -> ItemResult:
             "1e-3 rad and 1e-3 L, continuation from relaxed bounds; coefficients in "
             "geoswim.kinematic.planning.OPTIMISED_GAITS"
         ),
-        files=["beyond_swimmer3d.html", "beyond_swimmer3d.json"],
         data=rows,
     )
 
 
-@item("beyond.planning", "Beyond the thesis: planning with the optimised translation")
-def planning_optimised(out: Path, quick: bool) -> ItemResult:
+staged_item(
+    "beyond.swimmer3d",
+    compute=compute_swimmer3d,
+    figures=None,
+    tables=tables_swimmer3d,
+    verdict=verdict_swimmer3d,
+    title="Beyond the thesis: pure translation and rotations of the 3D swimmer",
+)
+
+PRIMITIVES = ("thesis", "optimised")
+PLANNING_SEED = 2024
+
+
+def compute_planning(quick: bool) -> xr.Dataset:
+    """Point and shoot to seeded random targets 5-30 L away and reorientation to seeded
+    random attitudes, with the thesis's primitives and with the optimised pure translation:
+    final errors and cycles per run."""
     from geoswim.kinematic.planning import default_library
     from geoswim.kinematic.planning.evaluate import evaluate
 
     n_t, n_a = (1, 0) if quick else (20, 20)
-    res = {
-        p: evaluate(n_t, n_a, seed=2024, library=default_library(primitives=p))
-        for p in ("thesis", "optimised")
+    runs = [
+        evaluate(n_t, n_a, seed=PLANNING_SEED, library=default_library(primitives=p))["runs"]
+        for p in PRIMITIVES
+    ]
+    units = {
+        "position_error": ("target", "link_length"),
+        "position_cycles": ("target", "cycles"),
+        "attitude_error": ("attitude", "deg"),
+        "attitude_cycles": ("attitude", "cycles"),
     }
-    for r in res.values():
-        r.pop("runs")
-    (out / "beyond_planning.json").write_text(json.dumps(res, indent=1))
+    return xr.Dataset(
+        {
+            k: (
+                ("primitives", dim),
+                np.array([r[k] for r in runs], dtype=float),
+                {"units": u},
+            )
+            for k, (dim, u) in units.items()
+        },
+        coords={"primitives": list(PRIMITIVES)},
+        attrs={"seed": PLANNING_SEED, "targets": n_t, "attitudes": n_a},
+    )
+
+
+def _stats(x: np.ndarray) -> dict[str, float]:
+    return {"median": float(np.median(x)), "max": float(np.max(x))} if x.size else {}
+
+
+def verdict_planning(ds: xr.Dataset) -> ItemResult:
+    """Cycles and misses with both primitive sets; the thesis gives no numbers."""
+    n_t, n_a = int(ds.attrs["targets"]), int(ds.attrs["attitudes"])
+    res: dict[str, dict[str, Any]] = {
+        str(p): {
+            "seed": int(ds.attrs["seed"]),
+            "position_error_body_lengths": _stats(ds.position_error.sel(primitives=p).values),
+            "position_cycles": _stats(ds.position_cycles.sel(primitives=p).values),
+            "attitude_error_deg": _stats(ds.attitude_error.sel(primitives=p).values),
+            "attitude_cycles": _stats(ds.attitude_cycles.sel(primitives=p).values),
+        }
+        for p in PRIMITIVES
+    }
     b, a = res["thesis"], res["optimised"]
     turn = (
         f"; reorientation {b['attitude_cycles']['median']:.1f}/"
@@ -214,6 +360,8 @@ def planning_optimised(out: Path, quick: bool) -> ItemResult:
             f"with the thesis's gaits, {a['position_cycles']['median']:.1f}/"
             f"{a['position_cycles']['max']:.1f} with the optimised pure translation" + turn
         ),
+        verdict="unchecked",
+        check=_BEYOND + " (it reports no planning runs)",
         difference=(
             f"misses: {b['position_error_body_lengths']['max']:.3f} and "
             f"{a['position_error_body_lengths']['max']:.3f} L at most (tolerance 0.5 L)"
@@ -222,6 +370,14 @@ def planning_optimised(out: Path, quick: bool) -> ItemResult:
             "default_library(primitives='optimised') shoots with translation-y-optimal "
             "(0.2 L per cycle, rotation < 1e-3 rad); plan3d/reorient --primitives optimised"
         ),
-        files=["beyond_planning.json"],
         data=res,
     )
+
+
+staged_item(
+    "beyond.planning",
+    compute=compute_planning,
+    figures=None,
+    verdict=verdict_planning,
+    title="Beyond the thesis: planning with the optimised translation",
+)

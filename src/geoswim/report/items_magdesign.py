@@ -393,8 +393,16 @@ def compute_fig4_9(quick: bool) -> xr.Dataset:
     if not quick:
         g, D = optimise_loop(ch, period=1.0, max_field=des.max_field)
         ds["optimised_offset"] = (("link",), np.asarray(g.offset), {"units": "rad"})
-        ds["optimised_cos"] = (("harmonic", "link"), np.atleast_2d(g.cos), {"units": "rad"})
-        ds["optimised_sin"] = (("harmonic", "link"), np.atleast_2d(g.sin), {"units": "rad"})
+        ds["optimised_cos"] = (
+            ("link", "harmonic"),
+            np.asarray(g.cos).reshape(len(g.offset), -1),
+            {"units": "rad"},
+        )
+        ds["optimised_sin"] = (
+            ("link", "harmonic"),
+            np.asarray(g.sin).reshape(len(g.offset), -1),
+            {"units": "rad"},
+        )
         ds["optimised_displacement_per_cycle"] = scalar(D, "L")
     return ds
 

@@ -8,18 +8,20 @@ value, the difference and its explanation, its figures (as wide as the text, eac
 the full-size image) and links to its data files.  Wide embedded tables scroll inside their
 own box, never the page.
 
-The verdict of an item is its result's ``verdict`` (one of :data:`VERDICTS`) when the item
-gives one; otherwise an item with no stated difference counts as reproduced and one with a
-difference as differing, and items the report cannot run (:data:`geoswim.report.MISSING`)
-cannot be checked.
+The verdict of an item is its result's ``verdict`` (one of :data:`VERDICTS`, set by the item
+against the tolerance its ``check`` states); items the report cannot run
+(:data:`geoswim.report.MISSING`) cannot be checked.  The summary counts are the verdicts.
 """
 
 from __future__ import annotations
 
 import html
 from pathlib import Path
+from typing import Any
 
-__all__ = ["VERDICTS", "render_page", "verdict_of"]
+from geoswim.core.errors import GeoswimError
+
+__all__ = ["VERDICTS", "render_page", "summary_counts", "verdict_of"]
 
 #: Verdict -> (label on the page, colour).
 VERDICTS: dict[str, tuple[str, str]] = {
@@ -76,12 +78,21 @@ section.item{padding:.7rem .75rem}
 """
 
 
-def verdict_of(result: dict) -> str:
-    """The verdict key of an item's result (see the module docstring)."""
+def verdict_of(result: dict[str, Any]) -> str:
+    """The verdict of an item's result (its ``verdict``, one of :data:`VERDICTS`)."""
     v = result.get("verdict")
-    if v in VERDICTS:
-        return v
-    return "differs" if str(result.get("difference", "")).strip() else "reproduced"
+    if v not in VERDICTS:
+        raise GeoswimError(f"report item verdict {v!r} is not one of {', '.join(VERDICTS)}")
+    return str(v)
+
+
+def summary_counts(summary: dict[str, Any]) -> dict[str, int]:
+    """How many items of ``summary`` (the content of ``summary.json``) have each verdict; the
+    missing items cannot be checked."""
+    verdicts = [verdict_of(r) for r in summary["items"].values()]
+    counts = {k: verdicts.count(k) for k in VERDICTS}
+    counts["unchecked"] += len(summary["missing"])
+    return counts
 
 
 def _figure(e, f: str, title: str) -> str:
@@ -127,8 +138,7 @@ def render_page(summary: dict, out: Path) -> str:
     e = html.escape
     items, missing = summary["items"], summary["missing"]
     verdicts = {n: verdict_of(r) for n, r in items.items()}
-    counts = {k: sum(v == k for v in verdicts.values()) for k in VERDICTS}
-    counts["unchecked"] += len(missing)
+    counts = summary_counts(summary)
     boxes = "".join(
         f'<div class="count" style="--c:{c}" data-verdict="{k}"><b>{counts[k]}</b>{e(label)}</div>'
         for k, (label, c) in VERDICTS.items()

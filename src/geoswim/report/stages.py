@@ -22,7 +22,6 @@ from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import xarray as xr
 
 from geoswim.core.files import atomic_path, write_text_atomic
@@ -56,8 +55,12 @@ def compare(what: str, value: float, thesis: float, rtol: float, unit: str = "")
 
 
 def table_html(df: Any) -> str:
-    """An HTML table of the DataFrame ``df`` as the page embeds it (pandas' writer)."""
-    return str(df.to_html(border=0, float_format=lambda v: f"{v:.4g}", na_rep="-"))
+    """An HTML table of the DataFrame ``df`` as the page embeds it (pandas' writer; a named
+    index becomes the leading columns, so the table has one header row)."""
+    if any(n is not None for n in df.index.names):
+        df = df.reset_index()
+    html = df.to_html(border=0, index=False, float_format=lambda v: f"{v:.4g}", na_rep="-")
+    return str(html)
 
 
 def staged_item(
@@ -97,8 +100,3 @@ def staged_item(
     run.__doc__ = compute.__doc__
     register(name, run, title)
     return run
-
-
-def as_list(values: Any) -> list[Any]:
-    """``values`` (a DataArray or array) as plain Python numbers for ``ItemResult.data``."""
-    return np.asarray(values).tolist()
