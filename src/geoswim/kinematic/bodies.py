@@ -173,6 +173,7 @@ class LinkChain:
     def resistances(self) -> Array:
         """Resistance tensors of all links in their own centre frames, (n_links, 6, 6); for
         planar chains only the (vx, vy, wz) block is filled."""
+        # set by __post_init__ (object.__setattr__ on the frozen instance), not a field
         return self._resistances  # type: ignore[attr-defined]
 
     # -- kinematics --------------------------------------------------------------------------

@@ -219,6 +219,7 @@ class CoilSystem:
         """Field of each pair at unit current, shape (..., 3, n_axes) (columns: pairs)."""
         pts = np.asarray(points, dtype=float)
         flat = pts.reshape(-1, 3)
+        # _sources and _K are set by __post_init__ (frozen: object.__setattr__), not fields
         cols = [np.asarray(src.getB(flat)).reshape(-1, 3) for src in self._sources]  # type: ignore[attr-defined]
         return np.stack(cols, axis=-1).reshape(*pts.shape[:-1], 3, len(cols))
 
@@ -246,6 +247,7 @@ class CoilSystem:
             B = np.concatenate([B, np.zeros((*B.shape[:-1], 1))], axis=-1)
         if B.shape[-1:] != (n,):
             raise GeoswimError(f"{n} coil pairs take fields with {n} components, got {B.shape}")
+        # _K: the centre calibration set by __post_init__
         return np.linalg.solve(self._K, B[..., None])[..., 0]  # type: ignore[attr-defined]
 
     def uniformity(self, radius: float, *, n: int = 25) -> float:

@@ -118,6 +118,7 @@ class KinematicModel:
 
     def values(self) -> dict[str, float]:
         """The model's current parameter values by name."""
+        # __post_init__ refuses any drag model other than RFTDrag
         d: RFTDrag = self.chain.drag  # type: ignore[assignment]
         L = self.chain.body_length
         return {
@@ -130,6 +131,7 @@ class KinematicModel:
         """The drag for ``values``, keeping the chain's own roll law: ``roll`` is ``c_r / (c_t
         L^2)`` of every link (``L`` each link's own length) unless the chain fixes one ``c_r``
         for all links, which is then ``roll c_t L_ref^2``."""
+        # __post_init__ refuses any drag model other than RFTDrag
         d: RFTDrag = self.chain.drag  # type: ignore[assignment]
         c_n = values["drag_ratio"] * d.c_t
         if d.c_roll is not None:

@@ -143,6 +143,7 @@ def read_table(
         values = []
         for n, c in zip(names, cells, strict=True):
             try:
+                # the rows with a missing (None) cell were refused above
                 v = float(c)  # type: ignore[arg-type]
             except ValueError:
                 raise GeoswimError(
