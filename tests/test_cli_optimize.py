@@ -34,7 +34,11 @@ def test_written_gait_simulates_to_the_reported_numbers(capsys, tmp_path):
     assert load_gait(path).n == 2
     d = np.array(res["displacement_per_cycle_total_length"])
     assert d[0] > 0
-    assert res["objective_value"] == pytest.approx(d[0], rel=1e-4)
+    # the objective is the x-motion in the mean body frame: the same length as d's
+    m = np.array(res["displacement_per_cycle_mean_frame"])
+    assert res["objective_value"] == pytest.approx(m[0])
+    assert np.hypot(*m[:2]) == pytest.approx(np.hypot(*d[:2]), rel=1e-4)
+    assert abs(d[2]) <= 1e-3  # no net rotation by default
     code, out, _ = run(
         capsys, "simulate", "purcell", "--link-length", THIRD, "--gait-file", str(path),
         "--steps-per-cycle", "400", "--json",

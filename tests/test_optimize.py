@@ -1,17 +1,26 @@
 """Gait optimiser: exact gradients against refined finite differences, the discrete
-reconstruction against the simulator, constraints, seeded determinism, cancellation, input
-refusal."""
+reconstruction against the simulator, the objective's independence of the start phase, the
+once-around check against closed forms, constraints that admit thin ellipses and short
+travelling waves, seeded determinism, cancellation, input refusal."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
+from scipy.linalg import polar
 
 from geoswim.core.errors import GeoswimError
-from geoswim.gaits import FourierGait
-from geoswim.kinematic.bodies import purcell, swimmer3d
+from geoswim.gaits import FourierGait, ellipse
+from geoswim.kinematic.bodies import planar_chain, purcell, swimmer3d
 from geoswim.kinematic.metric import evaluate_gait, path_length, power_metric
-from geoswim.kinematic.optimize import GaitObjective, _Basis, _start, optimize_gait
+from geoswim.kinematic.optimize import (
+    GaitObjective,
+    _Basis,
+    _fourier_params,
+    _start,
+    max_winding,
+    optimize_gait,
+)
 from geoswim.kinematic.simulate import simulate_gait
 
 CHAINS = {"purcell": lambda: purcell(1 / 3), "swimmer3d": swimmer3d}
@@ -45,13 +54,40 @@ def test_net_motion_is_the_simulators(name):
     np.testing.assert_allclose(comps[d:], np.atleast_1d(tr.final_rotation), atol=1e-13)
 
 
+def _mean_frame_motion(chain, gait, steps=800):
+    """Net motion per cycle in the mean body frame, from the simulator's poses: the polar
+    factor (scipy) of the mean attitude at the step ends, ``Q^T p``, ``Q^T w``."""
+    tr = simulate_gait(chain, gait, steps_per_cycle=steps)
+    Q, _ = polar(tr.rotations[1:].mean(axis=0))
+    p = Q.T @ tr.final_position / chain.body_length
+    w = np.atleast_1d(tr.final_rotation)
+    return np.concatenate([p, w if chain.planar else Q.T @ w])
+
+
+def _shifted(gait, t0):
+    """The Fourier gait started at ``t0`` (of a period 1): ``alpha(t + t0)``."""
+    w = 2 * np.pi * np.arange(1, gait.order + 1) * t0
+    c, s = np.cos(w), np.sin(w)
+    return FourierGait(gait.offset, gait.cos * c + gait.sin * s, gait.sin * c - gait.cos * s)
+
+
 @pytest.mark.parametrize("name", CHAINS)
 def test_displacement_gradient_matches_refined_finite_difference(name):
     pr = _problem(name)
     p = _start(pr, np.random.default_rng(1))
-    exact = pr.evaluate(p, True).dcomps
-    fd = _richardson(lambda x: pr.evaluate(x, False).comps, p)
-    assert np.abs(exact - fd).max() < 1e-8 * max(1.0, np.abs(exact).max())
+    ev = pr.evaluate(p, True)
+    for exact, f in ((ev.dcomps, "comps"), (ev.dframe, "frame")):  # start and mean frame
+        fd = _richardson(lambda x, f=f: getattr(pr.evaluate(x, False), f), p)
+        assert np.abs(exact - fd).max() < 1e-8 * max(1.0, np.abs(exact).max())
+
+
+@pytest.mark.parametrize("name", CHAINS)
+def test_mean_frame_motion_is_the_simulators(name):
+    pr = _problem(name)
+    p = _start(pr, np.random.default_rng(4))
+    pr.set_steps(400)
+    ref = _mean_frame_motion(pr.chain, pr.gait(p), steps=400)
+    np.testing.assert_allclose(pr.evaluate(p, False).frame, ref, atol=1e-12)
 
 
 @pytest.mark.parametrize("name", CHAINS)
@@ -113,9 +149,16 @@ def test_purcell_optimum_is_feasible_reproducible_and_simulates_as_reported():
     assert a.n_simulations > 0
     assert 0 < a.n_gradients <= a.n_simulations
     assert np.all(chain.valid_shapes(a.gait.sample(2048)))
+    # the objective is the x-motion in the mean body frame (default: no net rotation)
+    assert a.leakage_rotation <= 1e-3
+    ref = _mean_frame_motion(chain, a.gait) * chain.body_length / sum(chain.lengths)
+    assert ref[0] == pytest.approx(a.value, rel=1e-4)
+    assert a.summary()["displacement_per_cycle_mean_frame"][0] == pytest.approx(a.value)
+    # the evaluation (start frame) is the simulator's, and only turned by the mean frame
     ev = evaluate_gait(chain, a.gait, direction="x", length_unit="total", steps_per_cycle=800)
-    assert ev.displacement_per_cycle[0] == pytest.approx(a.value, rel=1e-4)
-    assert a.summary()["displacement_per_cycle"][0] == pytest.approx(a.value, rel=1e-4)
+    d = np.asarray(a.summary()["displacement_per_cycle"])
+    np.testing.assert_allclose(d, ev.displacement_per_cycle, rtol=1e-6, atol=1e-9)
+    assert np.linalg.norm(d[:2]) == pytest.approx(np.linalg.norm(ref[:2]), rel=1e-4)
     # the optimum beats every start it came from
     firsts = [h["value"] for h in a.history if h["iteration"] == 1]
     assert a.value > max(firsts)
@@ -169,3 +212,113 @@ def test_optimised_primitives_are_pure_motions():
         if axis >= 3:
             assert np.linalg.norm(d[:3]) <= 1.05e-3
         assert d[axis] > 0.2
+
+
+@pytest.mark.parametrize("objective", ["displacement", "efficiency"])
+def test_optimum_does_not_depend_on_the_start_phase(objective):
+    """Starting the optimal loop at ``t0`` conjugates its net motion (R_T, p) by the pose
+    (R0, q) at ``t0``: p' = R0^T (p + (R_T - I) q).  In the mean body frame the objective
+    stays, up to what the net rotation theta_T (<= 1e-3 rad by default) leaves:
+    |p| theta_T (the frame) + |q| theta_T (the chord); the start-frame x-motion changes."""
+    chain = purcell(1 / 3)
+    res = optimize_gait(chain, objective=objective, order=2, starts=1, seed=1)
+    assert res.leakage_rotation <= 1e-3
+    pr = GaitObjective(chain, _Basis("fourier", 2, 1.0), objective, 0, 100, metric=power_metric)
+    p0 = _fourier_params(res.gait)
+    ev0 = pr.evaluate(p0, False)
+    v0 = pr.value(p0)
+    assert v0 == pytest.approx(res.value, rel=1e-5)
+    tr = simulate_gait(chain, res.gait, steps_per_cycle=100)
+    theta = abs(ev0.comps[2])
+    per = 1.0 if objective == "displacement" else ev0.path  # efficiency: over the path length
+    start_frame = []
+    for t0 in (0.2, 0.5, 0.8):
+        p = _fourier_params(_shifted(res.gait, t0))
+        q = np.linalg.norm(tr.positions[round(100 * t0)]) / chain.body_length
+        bound = theta * (np.linalg.norm(ev0.comps[:2]) + q) / per
+        assert abs(pr.value(p) - v0) <= bound + 1e-7
+        start_frame.append(pr.evaluate(p, False).comps[0])
+    # the start-frame x-motion does depend on the phase (the test can tell)
+    assert np.ptp(start_frame) > 0.02 * abs(pr.evaluate(p0, False).comps[0])
+
+
+def _closed(t, x, y):
+    return np.column_stack([x(t), y(t)])
+
+
+def test_max_winding_closed_forms():
+    t = np.linspace(0.0, 2 * np.pi, 400, endpoint=False)
+    assert max_winding(_closed(t, np.cos, np.sin)) == 1  # circle
+    assert max_winding(_closed(t, lambda t: np.cos(2 * t), lambda t: np.sin(2 * t))) == 2
+    assert max_winding(_closed(t, lambda t: np.cos(3 * t), lambda t: -np.sin(3 * t))) == 3
+    assert max_winding(_closed(t, np.sin, lambda t: np.sin(2 * t))) == 1  # figure-eight
+    # limacon r = 1/2 + cos(t): its inner loop is wound twice
+    r = 0.5 + np.cos(t)
+    assert max_winding(np.column_stack([r * np.cos(t), r * np.sin(t)])) == 2
+    # a non-convex simple loop (a five-petal rose's outline, r = 1 + 0.6 cos 5t)
+    r = 1 + 0.6 * np.cos(5 * t)
+    assert max_winding(np.column_stack([r * np.cos(t), r * np.sin(t)])) == 1
+
+
+def test_thin_ellipses_and_short_waves_are_admitted():
+    """The net motion does not depend on the timing, so nothing constrains it: an ellipse of
+    aspect ratio 2.5 (its angle about the centre turns at up to 2.5 times the mean rate) and
+    travelling waves with a lag of pi/6 per joint are feasible starts."""
+    chain = purcell(1 / 3)
+    pr = GaitObjective(chain, _Basis("fourier", 1, 1.0), "displacement", 0, 48)
+    p = _fourier_params(ellipse((0.0, 0.0), (0.9, 0.36), angle=-np.pi / 4))
+    assert pr.violation(p) == 0.0
+    assert pr.winds_once(p)
+    res = optimize_gait(chain, order=1, starts=1, initial=pr.gait(p), max_iterations=1)
+    assert res.history[0]["start"] == 0
+    assert res.value > 0
+
+
+def _waves(chain, amplitude):
+    """Displacement per cycle of the travelling waves ``amplitude sin(w t - j phi)`` (either
+    sense) for phase lags phi from pi/12 to pi/2, where feasible within +-amplitude."""
+    limits = np.tile([-amplitude, amplitude], (chain.n_joints, 1))
+    pr = GaitObjective(
+        chain, _Basis("fourier", 1, 1.0), "displacement", 0, 96, metric=power_metric,
+        max_rotation=1e-3, joint_limits=limits,
+    )  # fmt: skip
+    j = np.arange(chain.n_joints)
+    out = []
+    for phi in np.linspace(np.pi / 12, np.pi / 2, 12):
+        g = FourierGait(np.zeros(j.size), -amplitude * np.sin(j * phi)[:, None],
+                        amplitude * np.cos(j * phi)[:, None])  # fmt: skip
+        for p in (_fourier_params(g), _fourier_params(g.reversed())):
+            pr.orient(p)
+            if pr.violation(p) <= 1e-9 and pr.leak_ok(p) and pr.winds_once(p):
+                out.append(pr.value(p))
+    return max(out)
+
+
+def test_six_link_optimum_beats_every_travelling_wave():
+    chain = planar_chain(6, 1 / 6)
+    limits = [(-0.9, 0.9)] * chain.n_joints
+    best_wave = _waves(chain, 0.9)
+    assert best_wave > 0.9  # the best lag is about pi/4: short waves are feasible
+    res = optimize_gait(chain, order=1, starts=1, seed=0, joint_limits=limits)
+    assert np.all(np.abs(res.gait.sample(512)) <= 0.9 + 2e-3)  # sampled limits
+    assert res.value >= best_wave * (1 - 1e-3)
+
+
+def test_no_start_message_names_the_joint_limits():
+    chain = planar_chain(6, 1 / 6)
+    folded = [(2.6, 2.9)] * chain.n_joints  # every joint near folding: the links collide
+    with pytest.raises(GeoswimError, match="move the joint limits"):
+        optimize_gait(chain, order=1, starts=1, joint_limits=folded)
+
+
+def test_path_length_gradient_where_the_gait_stands_still():
+    pr = _problem("purcell", "efficiency")
+    p = pr.params_of(FourierGait([0.3, -0.2], [[0.4, 0.0, 0.0], [0.0] * 3], [[0.0] * 3] * 2))
+    # joint 2 never moves and joint 1 stops twice a cycle; a still gait has s = 0
+    s, ds = pr._path(*pr.shapes(p), True)
+    assert s > 0
+    assert np.all(np.isfinite(ds))
+    still = _fourier_params(FourierGait([0.3, -0.2], np.zeros((2, 3)), np.zeros((2, 3))))
+    s, ds = pr._path(*pr.shapes(still), True)
+    assert s == 0.0
+    np.testing.assert_array_equal(ds, 0.0)

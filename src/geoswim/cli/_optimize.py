@@ -47,7 +47,7 @@ def register(app: typer.Typer, magnetic_app: typer.Typer) -> None:
             None,
             "--max-rotation",
             help="bound on the rotation per cycle other than the objective's [rad] "
-            "(spatial swimmers: 1e-3 by default, inf for none)",
+            "(1e-3 by default for translation objectives and spatial rotations, inf for none)",
         ),
         max_translation: float | None = typer.Option(
             None,

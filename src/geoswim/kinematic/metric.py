@@ -192,11 +192,16 @@ class GaitEvaluation:
 
     ``displacement_per_cycle``: one entry per group component (``components``), the pose after
     one cycle in the body frame at the start: position in ``length_unit`` followed by the
-    rotation (angle, or rotation vector) in rad.  ``efficiency = |d| / path_length`` with ``d``
-    the component named by ``direction`` (or the length of the translation when ``direction``
-    is ``None``), in ``length_unit`` (rad for rotations) per sqrt(J s).  ``path_length`` in
-    sqrt(J s), ``energy_per_cycle`` in J at the gait's ``period`` [s] (SI drag coefficients).
-    ``unit_lengths`` holds the length [m] of each unit (``link``, ``total``).
+    rotation (angle, or rotation vector) in rad.  It depends on where in the loop the cycle
+    starts: starting at ``t0`` conjugates it, ``g(t0)^-1 g(T) g(t0)``.  Without net rotation
+    the translation turns by the reference link's heading at ``t0`` (its length is the same);
+    for a gait that rotates by ``theta`` per cycle the translation is a chord of a circle of
+    radius ``|p| / (2 sin(theta / 2))`` and changes length and direction with the start phase
+    (only ``theta``, and that radius, are phase-free).  ``efficiency = |d| / path_length``
+    with ``d`` the component named by ``direction`` (or the length of the translation when
+    ``direction`` is ``None``), in ``length_unit`` (rad for rotations) per sqrt(J s).
+    ``path_length`` in sqrt(J s), ``energy_per_cycle`` in J at the gait's ``period`` [s] (SI
+    drag coefficients).  ``unit_lengths`` holds the length [m] of each unit (``link``, ``total``).
     """
 
     components: tuple[str, ...]
@@ -270,7 +275,8 @@ def evaluate_gait(
     samples: int | None = None,
 ) -> GaitEvaluation:
     """Simulate one cycle of ``gait`` from the identity and measure it (see
-    :class:`GaitEvaluation`).
+    :class:`GaitEvaluation`; the net motion is in the body frame at the gait's ``t = 0`` and,
+    for a rotating gait, depends on that start phase).
 
     ``direction``: ``x``, ``y``, ``theta`` (planar) or ``x``, ``y``, ``z``, ``theta_x``,
     ``theta_y``, ``theta_z`` (spatial) for the efficiency's numerator; ``None`` (default) uses

@@ -7,15 +7,26 @@ A gait ``alpha(t; p)`` is linear in its parameters ``p`` (per joint: an offset a
 and sine amplitudes, or the values of a periodic cubic spline at ``2K + 1`` equally spaced
 times), ``alpha(t) = B(t) p`` and ``alpha_dot(t) = B'(t) p``.  One cycle is reconstructed
 with the fourth-order Magnus step of :func:`geoswim.kinematic.simulate.simulate_gait`
-(Eq. 2.11, 3.10: ``xi = -A(alpha) alpha_dot``, ``g_dot = g hat(xi)``), giving the net motion
-``g(T)`` in the body frame at the start.  Its components -- position ``(x, y[, z])`` in the
-chosen length unit and the rotation (planar: heading ``theta``; spatial: rotation vector
-``(theta_x, theta_y, theta_z)`` of ``R(T)``) -- give the objective
+(Eq. 2.11, 3.10: ``xi = -A(alpha) alpha_dot``, ``g_dot = g hat(xi)``), giving the poses
+``g(t_n)`` after every step and the net motion ``g(T) = (R, p)`` in the body frame at the
+start.
+
+The objective's frame is the *mean body frame* ``Q``, the rotation nearest to the mean
+attitude over the cycle, ``Q = polar(mean_n R(t_n))`` (periodic rectangle rule on the step
+ends).  Starting the same loop at another phase ``t0`` conjugates the net motion,
+``g(t0)^-1 g(T) g(t0)``: for a gait without net rotation ``p`` turns by ``R(t0)^T`` (the
+heading of the reference link inside the cycle), and so does ``Q``, so the components of
+``Q^T p`` do not depend on the start phase, where those of ``p`` do.  The components --
+position ``Q^T p`` in the chosen length unit and the rotation (planar: heading ``theta``;
+spatial: ``Q^T w`` with ``w`` the rotation vector of ``R``) -- give the objective
 
 * ``"displacement"``: the component along ``direction``;
 * ``"efficiency"``: that component over the metric path length
   ``s = int_0^T sqrt(alpha_dot^T M(alpha) alpha_dot) dt`` (the power metric of
   :mod:`geoswim.kinematic.metric`; the definition of the Geometric System Plotter).
+
+Rotations per cycle are read in ``(-pi, pi]`` (``atan2``, ``SO3.log``), so a rotation
+objective is capped at pi per cycle: a gait that turns further reads as turning the other way.
 
 Gradients (exact, no finite differences of simulations)
 -------------------------------------------------------
@@ -24,27 +35,49 @@ By the chain rule at the Magnus nodes,
     d xi / d p = -(dA/dalpha . B p') alpha_dot - A B',                               (O.1)
 
 with ``dA/dalpha`` by the complex step through the connection (exact to rounding).  The
-net motion's body-frame tangent is then exact for the discrete reconstruction: with
-``S_n`` the product of the step maps after step ``n``,
-``g^-1 dg = sum_n Ad_{S_n^-1} dexp_{-Omega_n} dOmega_n`` (see :func:`_net_motion_tangent`).
+poses' tangents are then exact for the discrete reconstruction: with ``P_n`` the product of
+the step maps up to step ``n``, ``dP_n P_n^-1 = sum_{k <= n} Ad_{P_k} dexp_{-Omega_k}
+dOmega_k`` (a cumulative sum, :func:`_poses_tangent`), ``g^-1 dg = Ad_{g^-1}`` of the last,
+and the polar factor's tangent follows from ``M = Q H`` (:func:`_polar`).
 The rotation vector's derivative is ``dw = J_r(w)^-1 (R^T dR)^vee`` and the path length's
 
-    ds/dp = sum_nodes w_n (alpha_dot^T dM/dalpha alpha_dot B + 2 (M alpha_dot)^T B') / (2 sqrt q).
+    ds/dp = sum_nodes w_n (alpha_dot^T dM/dalpha alpha_dot B + 2 (M alpha_dot)^T B') / (2 sqrt q)
 
-Constraints (inequalities at ``4 (2K + 1)`` or more sampled times, enforced by SLSQP)
--------------------------------------------------------------------------------------
+(``sqrt q`` floored at ``1e-12`` of its mean where the gait stands still).
+
+Constraints
+-----------
+Inequalities at ``4 (2K + 1)`` or more sampled times, enforced by SLSQP:
+
 * every joint within its folding limit, ``|alpha_j - offset_j| <= pi - JOINT_MARGIN``, or
   within the user's ``joint_limits`` (linear in ``p``);
 * every pair of non-adjacent links at least ``CLEARANCE`` link lengths apart (the distance
   between their centre-line segments, differentiated at the closest points: the envelope
   theorem, exact where the closest pair is unique);
-* optional leakage bounds: the rotation other than the objective's below ``max_rotation``
-  [rad] and the translation other than the objective's below ``max_translation`` (length
-  unit).  For spatial chains both default to ``1e-3``: a translation objective then asks for a
-  pure translation along the body axis, a rotation objective for a pure rotation about it.
+* leakage bounds (mean body frame): the rotation other than the objective's below
+  ``max_rotation`` [rad] and the translation other than the objective's below
+  ``max_translation`` (length unit).  A translation objective bounds the net rotation by
+  ``PURE_TOLERANCE`` (1e-3 rad) by default, planar or spatial: for a rotating gait the
+  translation of one cycle is a chord of a circle that depends on the start phase, not a
+  net motion.  The sideways translation is then reported (``leakage_translation``) but not
+  bounded unless ``max_translation`` is given.  A spatial rotation objective bounds the
+  other rotations and the translation by ``PURE_TOLERANCE`` (a pure rotation); a planar
+  one (``theta``) bounds nothing.  ``inf`` removes a bound.
 
-Starts are seeded random Fourier loops shrunk until valid, so results are deterministic; the
-best feasible optimum wins and is evaluated by :func:`geoswim.kinematic.metric.evaluate_gait`.
+Checked on the result and on every iterate kept (not an SLSQP constraint):
+
+* every shape valid (no folding or crossing) on ``DENSE_SAMPLES`` shapes per cycle;
+* displacement objectives only: the loop goes once around -- its projection onto every pair
+  of neighbouring joints winds at most once about every point (:func:`max_winding`).  The
+  net motion and the path length depend on the loop, not on its timing (``xi dt = -A
+  d alpha``), so the timing is free; but a loop run twice moves twice as far per "cycle".
+  Efficiency needs no such check: running a loop without net rotation ``k`` times
+  multiplies the motion and the path length alike.
+
+Starts are seeded travelling waves (:func:`_start`) shrunk until valid, so results are
+deterministic; the best feasible optimum wins and is evaluated by
+:func:`geoswim.kinematic.metric.evaluate_gait` (in the start frame; the mean-frame motion is
+``GaitOptimum.displacement_mean_frame``).
 """
 
 from __future__ import annotations
@@ -73,10 +106,11 @@ from geoswim.kinematic.simulate import GAUSS_NODES
 __all__ = [
     "CLEARANCE",
     "JOINT_MARGIN",
-    "TURN_RATE",
+    "WINDING_SAMPLES",
     "GaitObjective",
     "GaitOptimum",
     "directions",
+    "max_winding",
     "optimize_gait",
 ]
 
@@ -90,8 +124,8 @@ CLEARANCE = 0.05
 PURE_TOLERANCE = 1e-3
 #: Shapes sampled per cycle for the final validity check of a gait.
 DENSE_SAMPLES = 1024
-#: Bounds of a loop's turning rate about its mean shape, in units of the mean rate 2 pi / T.
-TURN_RATE = (0.25, 1.9)
+#: Shapes sampled per cycle (at least) for the once-around check of a gait's projections.
+WINDING_SAMPLES = 256
 
 _H = 1e-30  # complex step
 _SQ3 = math.sqrt(3.0)
@@ -139,14 +173,16 @@ class _Basis:
 # -- the discrete reconstruction and its tangent ----------------------------------------------
 
 
-def _product(E: Array) -> Array:
-    """Ordered product ``E_0 E_1 ... E_{n-1}`` over axis -3, by pairwise reduction."""
-    while E.shape[-3] > 1:
-        if E.shape[-3] % 2:
-            eye = np.broadcast_to(np.eye(E.shape[-1]), (*E.shape[:-3], 1, *E.shape[-2:]))
-            E = np.concatenate([E, eye], axis=-3)
-        E = E[..., 0::2, :, :] @ E[..., 1::2, :, :]
-    return E[..., 0, :, :]
+def _prefix(E: Array) -> Array:
+    """Inclusive prefix products ``P_n = E_0 E_1 ... E_n`` over axis 0 (Hillis-Steele scan:
+    ``log2 n`` batched products)."""
+    P = E.copy()
+    d = 1
+    while d < P.shape[0]:
+        nxt = P.copy()
+        nxt[d:] = P[:-d] @ P[d:]
+        P, d = nxt, 2 * d
+    return P
 
 
 def _omega(group, xi: Array, h: float) -> Array:
@@ -170,36 +206,44 @@ def _dexp_inv_free(group, omega: Array) -> Array:
     return out
 
 
-def _net_motion(group, xi: Array, h: float) -> Array:
-    """``g(T) = prod_n exp(Omega_n)``, the step maps of
-    :func:`geoswim.kinematic.simulate.simulate_gait`."""
-    return _product(group.exp(_omega(group, xi, h)))
+def _poses(group, xi: Array, h: float) -> Array:
+    """Poses ``P_n = prod_{m <= n} exp(Omega_m)`` after every step (n, m, m), the step maps
+    of :func:`geoswim.kinematic.simulate.simulate_gait`; ``P[-1] = g(T)``."""
+    return _prefix(group.exp(_omega(group, xi, h)))
 
 
-def _net_motion_tangent(group, xi: Array, h: float) -> tuple[Array, Array]:
-    """``g(T)`` and the linear map ``C`` (n, 2, dim, dim) with body-frame tangent
-    ``(g^-1 dg)^vee = sum_{n, node} C[n, node] d xi[n, node]``.
+def _poses_tangent(group, xi: Array, h: float) -> tuple[Array, Array]:
+    """Poses after every step ``P`` (n, m, m) and the linear maps ``C`` (n, 2, dim, dim) of
+    their spatial-frame tangents,
+    ``(dP_n P_n^-1)^vee = sum_{k <= n, node} C[k, node] d xi[k, node]``.
 
-    With ``S_n = E_{n+1} ... E_{N-1}`` the product after step ``n``,
-    ``g^-1 dg = sum_n S_n^-1 hat(dexp_{-Omega_n} d Omega_n) S_n``, so
-    ``C[n] = Ad_{S_n^-1} dexp_{-Omega_n} d Omega_n / d xi_n`` with
+    With ``E_k = exp(Omega_k)``, ``dP_n P_n^-1 = sum_{k <= n} Ad_{P_k} hat(dexp_{-Omega_k}
+    d Omega_k)``, so ``C[k] = Ad_{P_k} dexp_{-Omega_k} d Omega / d xi_k`` with
     ``d Omega / d xi_1 = h/2 - sqrt(3)/12 h^2 ad_{xi_2}`` and
-    ``d Omega / d xi_2 = h/2 + sqrt(3)/12 h^2 ad_{xi_1}``."""
+    ``d Omega / d xi_2 = h/2 + sqrt(3)/12 h^2 ad_{xi_1}`` (the body-frame tangent of
+    ``g = P[-1]`` is ``Ad_{g^-1}`` of the last one)."""
     omega = _omega(group, xi, h)
-    E = group.exp(omega)
-    n = E.shape[0]
-    S = np.empty_like(E)
-    S[-1] = np.eye(E.shape[-1])
-    for k in range(n - 2, -1, -1):
-        S[k] = E[k + 1] @ S[k + 1]
-    g = E[0] @ S[0]
-    W = np.einsum("nij,njk->nik", group.Ad(group.inverse(S)), _dexp_inv_free(group, omega))
+    P = _prefix(group.exp(omega))
+    W = np.einsum("nij,njk->nik", group.Ad(P), _dexp_inv_free(group, omega))
     c = _SQ3 / 12 * h * h
     eye = np.eye(group.dim)
     d1 = h / 2 * eye - c * group.ad(xi[:, 1])
     d2 = h / 2 * eye + c * group.ad(xi[:, 0])
-    C = np.stack([W @ d1, W @ d2], axis=1)
-    return g, C
+    return P, np.stack([W @ d1, W @ d2], axis=1)
+
+
+def _polar(M: Array, dM: Array | None = None) -> tuple[Array, Array | None]:
+    """Orthogonal polar factor ``Q = U V^T`` of ``M = U S V^T`` (the rotation nearest to
+    ``M``) and, for tangents ``dM`` (P, d, d), ``dQ = U Y V^T`` with
+    ``Y_ij = (X - X^T)_ij / (s_i + s_j)``, ``X = U^T dM V`` (from ``M = Q H``:
+    ``Q^T dM - dM^T Q = (Q^T dQ) H + H (Q^T dQ)``)."""
+    U, s, Vt = np.linalg.svd(M)
+    Q = U @ Vt
+    if dM is None:
+        return Q, None
+    X = U.T @ dM @ Vt.T
+    Y = (X - np.swapaxes(X, -1, -2)) / (s[:, None] + s[None, :])
+    return Q, U @ Y @ Vt
 
 
 def _connection_derivative(chain: LinkChain, alpha: Array) -> Array:
@@ -223,8 +267,10 @@ def _right_jacobian_inv(w: Array) -> Array:
 
 @dataclass
 class _Eval:
-    comps: Array  # (dim,) net motion components (length unit, rad)
+    comps: Array  # (dim,) net motion components in the start frame (length unit, rad)
     dcomps: Array | None  # (dim, P)
+    frame: Array  # (dim,) the same in the mean body frame (the objective's)
+    dframe: Array | None  # (dim, P)
     path: float | None = None
     dpath: Array | None = None
 
@@ -257,7 +303,7 @@ class GaitObjective:
         n_samples = max(64, 4 * self.basis.size)
         ts = T * np.arange(n_samples) / n_samples
         self._Bs, self._dBs = self.basis(ts)
-        self.orientation = np.ones(self.chain.n_joints - 1)
+        self.orientation = np.ones(max(self.chain.n_joints - 1, 0))
         self._scale = length_scale(self.chain.lengths, self.chain.reference, self.length_unit)
         self._group = SE2 if self.chain.planar else SE3
         self._pairs = [
@@ -287,7 +333,8 @@ class GaitObjective:
 
     # net motion and its tangents
     def evaluate(self, p: Array, gradient: bool) -> _Eval:
-        """Net motion over one cycle for ``p`` (and its tangents when ``gradient``), cached."""
+        """Net motion over one cycle for ``p`` (and its tangents when ``gradient``), cached:
+        its components in the body frame at the start and in the mean body frame."""
         key = (p.tobytes(), gradient)
         if key in self._cache:
             return self._cache[key]
@@ -298,32 +345,56 @@ class GaitObjective:
         alpha, adot = self.shapes(p)
         A = local_connection(chain, alpha, check=False)  # (t, G, nj); validity is a constraint
         xi = -np.einsum("tgj,tj->tg", A, adot)
-        n = self.steps
+        n, d = self.steps, g_.matrix_size - 1
         ev: _Eval
         self.n_simulations += 1
         if not gradient:
-            ev = _Eval(self._components(_net_motion(g_, xi.reshape(n, 2, -1), self._h)), None)
+            P = _poses(g_, xi.reshape(n, 2, -1), self._h)
+            Q, _ = _polar(P[:, :d, :d].mean(axis=0))
+            comps = self._components(P[-1])
+            ev = _Eval(comps, None, self._in_frame(comps, Q), None)
         else:
             self.n_gradients += 1
-            g, C = _net_motion_tangent(g_, xi.reshape(n, 2, -1), self._h)
-            C = C.reshape(-1, *C.shape[2:])  # (t, dim, dim)
+            P, C = _poses_tangent(g_, xi.reshape(n, 2, -1), self._h)
             dA = _connection_derivative(chain, alpha)  # (t, G, nj, nj), last = variable
             dAa = np.einsum("tglk,tl->tgk", dA, adot)  # d(A adot)/d alpha_k
             # Eq. O.1: dxi[t, :, j, b] = -(dAa[t, :, j] B[t, b] + A[t, :, j] dB[t, b])
-            CA = np.einsum("tgh,thj->tgj", C, A)
-            CdA = np.einsum("tgh,thj->tgj", C, dAa)
-            delta = -(
-                np.einsum("tgj,tb->gjb", CdA, self._B) + np.einsum("tgj,tb->gjb", CA, self._dB)
-            ).reshape(g_.dim, nj * nb)
-            dg = g @ g_.hat(delta.T)  # (P, m, m)
-            comps, dcomps = self._components(g, dg)
-            ev = _Eval(comps, dcomps)
+            dxi = -(
+                np.einsum("tgj,tb->tgjb", dAa, self._B) + np.einsum("tgj,tb->tgjb", A, self._dB)
+            ).reshape(n, 2, g_.dim, nj * nb)
+            # spatial-frame tangents of the poses after every step (n, dim, P)
+            eta = np.cumsum(np.einsum("nkgh,nkhq->ngq", C, dxi), axis=0)
+            g = P[-1]
+            delta = g_.Ad(g_.inverse(g)) @ eta[-1]  # body-frame tangent of g(T)
+            comps, dcomps = self._components(g, g @ g_.hat(delta.T))
+            # the mean body frame: dR_n = hat(eta_n)_rot R_n
+            R = P[:, :d, :d]
+            dR = g_.hat(np.swapaxes(eta, 1, 2))[..., :d, :d] @ R[:, None]
+            Q, dQ = _polar(R.mean(axis=0), dR.mean(axis=0))
+            frame, dframe = self._in_frame(comps, Q, dcomps, dQ)
+            ev = _Eval(comps, dcomps, frame, dframe)
         if self.objective == "efficiency":
             ev.path, ev.dpath = self._path(alpha, adot, gradient)
         if len(self._cache) > 64:
             self._cache.clear()
         self._cache[key] = ev
         return ev
+
+    def _in_frame(self, c: Array, Q: Array, dc: Array | None = None, dQ: Array | None = None):
+        """Components ``c`` of the net motion (start frame) in the mean body frame ``Q``: the
+        translation ``Q^T p`` and, spatial, the rotation vector ``Q^T w`` (planar: the heading
+        is frame-free); with tangents when ``dc``, ``dQ`` are given."""
+        d = Q.shape[0]
+        k = d if self.chain.planar else 2 * d
+        out = c.copy()
+        for s in range(0, k, d):
+            out[s : s + d] = Q.T @ c[s : s + d]
+        if dc is None or dQ is None:
+            return out
+        dout = dc.copy()
+        for s in range(0, k, d):
+            dout[s : s + d] = Q.T @ dc[s : s + d] + np.einsum("qij,i->jq", dQ, c[s : s + d])
+        return out, dout
 
     def _components(self, g: Array, dg: Array | None = None):
         L = self._scale
@@ -353,27 +424,29 @@ class GaitObjective:
         else:
             M = self.metric(self.chain, alpha)
         Ma = np.einsum("tij,tj->ti", M, adot)
-        sq = np.sqrt(np.maximum(np.einsum("ti,ti->t", adot, Ma), 1e-300))
+        sq = np.sqrt(np.maximum(np.einsum("ti,ti->t", adot, Ma), 0.0))
         wts = self._h / 2
         s = float(wts * sq.sum())
         if not gradient:
             return s, None
         aMa = np.einsum("ti,tijk,tj->tk", adot, dM, adot)  # d q / d alpha_k
         dq = aMa[:, :, None] * self._B[:, None, :] + 2 * Ma[:, :, None] * self._dB[:, None, :]
-        ds = wts * np.einsum("tjb,t->jb", dq, 0.5 / sq)
+        # where the gait stands still (q = 0, dq = 0) the 1/sqrt(q) is floored, not 1/0
+        floor = max(1e-12 * float(sq.mean()), 1e-150)
+        ds = wts * np.einsum("tjb,t->jb", dq, 0.5 / np.maximum(sq, floor))
         return s, ds.reshape(-1)
 
     # objective
     def value(self, p: Array, gradient: bool = False):
         """The objective at ``p`` (and its gradient when ``gradient``)."""
         ev = self.evaluate(p, gradient)
-        v = ev.comps[self.component]
+        v = ev.frame[self.component]
         if self.objective == "efficiency":
             if not gradient:
                 return v / ev.path
-            dv = ev.dcomps[self.component] / ev.path - v * ev.dpath / ev.path**2
+            dv = ev.dframe[self.component] / ev.path - v * ev.dpath / ev.path**2
             return v / ev.path, dv
-        return (v, ev.dcomps[self.component]) if gradient else v
+        return (v, ev.dframe[self.component]) if gradient else v
 
     # constraints
     def _leak_indices(self) -> tuple[list[int], list[int]]:
@@ -396,7 +469,8 @@ class GaitObjective:
         self._lim = lim
         families = [(self._joint_family, j) for j in range(2 * nj)]
         families += [(self._clearance_family, m) for m in range(len(self._pairs))]
-        families += [(self._turning_family, m) for m in range(2 * (nj - 1))]
+        if self.objective != "efficiency":  # once around: see the module docstring
+            families += [(self._turning_family, m) for m in range(nj - 1)]
         self.shape_constraints = [
             {
                 "type": "ineq",
@@ -413,20 +487,20 @@ class GaitObjective:
 
                 def fun(p, idx=idx, bound=bound):
                     b = bound * self.leak_scale
-                    c = self.evaluate(p, False).comps[idx]
+                    c = self.evaluate(p, False).frame[idx]
                     return np.array([b - math.sqrt(c @ c + (0.1 * b) ** 2)])
 
                 def jac(p, idx=idx, bound=bound):
                     b = bound * self.leak_scale
                     ev = self.evaluate(p, True)
-                    c = ev.comps[idx]
-                    return (-(c @ ev.dcomps[idx]) / math.sqrt(c @ c + (0.1 * b) ** 2))[None]
+                    c = ev.frame[idx]
+                    return (-(c @ ev.dframe[idx]) / math.sqrt(c @ c + (0.1 * b) ** 2))[None]
 
                 self.leak_constraints.append({"type": "ineq", "fun": fun, "jac": jac})
 
     def leak_ok(self, p: Array) -> bool:
         """Whether the leakage bounds hold (at their true values)."""
-        r, t = self.leakage(self.evaluate(p, False).comps)
+        r, t = self.leakage(self.evaluate(p, False).frame)
         return (self.max_rotation is None or r <= self.max_rotation) and (
             self.max_translation is None or t <= self.max_translation
         )
@@ -434,7 +508,7 @@ class GaitObjective:
     @property
     def constraints(self) -> list[dict]:
         """SLSQP inequality constraints ``c(p) >= 0`` with their Jacobians: shape validity
-        (joint limits, clearance, turning) and the leakage bounds."""
+        (joint limits, clearance, star shape) and the leakage bounds."""
         return self.shape_constraints + self.leak_constraints
 
     def _family(self, p: Array, family, m: int, gradient: bool) -> Array:
@@ -488,36 +562,6 @@ class GaitObjective:
         dd = dist(*self.chain.link_segments(a)).imag.T / (_H * scale)  # (S, nj)
         return c, (dd[:, :, None] * self._Bs[:, None, :]).reshape(S, -1)
 
-    def _turning_family(self, p: Array, m: int, gradient: bool):
-        """Once-around constraint of neighbouring joints ``j, j+1`` (``j = m // 2``): the
-        projected loop turns about its mean shape in one sense (``orientation``) at a rate
-        ``phi_dot = cross / r^2`` with ``cross = sigma (u_j v_{j+1} - u_{j+1} v_j)`` and
-        ``r^2 = u_j^2 + u_{j+1}^2`` (``u`` the shape minus its mean, ``v`` its velocity):
-        ``cross - TURN_RATE[0] w r^2 >= 0`` (even ``m``) and ``TURN_RATE[1] w r^2 - cross
-        >= 0``, ``w = 2 pi / T`` the mean rate.  Turning once at less than twice the mean
-        rate, a loop cannot wind twice."""
-        j, upper = divmod(m, 2)
-        nj, nb = self.chain.n_joints, self.basis.size
-        P = p.reshape(nj, nb)
-        Bc = self._Bs - self._Bs.mean(axis=0)
-        u, v = Bc @ P[[j, j + 1]].T, self._dBs @ P[[j, j + 1]].T
-        w = 2 * np.pi / self.basis.period
-        sig = self.orientation[j]
-        sign = -1.0 if upper else 1.0
-        bound = TURN_RATE[upper] * w
-        cross = sig * (u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0])
-        r2 = u[:, 0] ** 2 + u[:, 1] ** 2
-        c = sign * (cross - bound * r2)
-        if not gradient:
-            return c, None
-        S = Bc.shape[0]
-        J = np.zeros((S, nj, nb))
-        J[:, j] = sig * (Bc * v[:, 1, None] - self._dBs * u[:, 1, None])
-        J[:, j + 1] = sig * (self._dBs * u[:, 0, None] - Bc * v[:, 0, None])
-        J[:, j] -= bound * 2 * Bc * u[:, 0, None]
-        J[:, j + 1] -= bound * 2 * Bc * u[:, 1, None]
-        return c, sign * J.reshape(S, -1)
-
     def bounds(self) -> list[tuple[float, float]]:
         """Box bounds that keep the search near the valid shapes: each joint's offset
         (Fourier) or points (spline) within its limits, amplitudes below pi."""
@@ -530,6 +574,27 @@ class GaitObjective:
                 out += [(lo, hi)] * self.basis.size
         return out
 
+    def _turning_family(self, p: Array, m: int, gradient: bool):
+        """Star-shape constraint of neighbouring joints ``j = m, m + 1`` (displacement
+        objectives): the projected loop turns about its mean shape in one sense,
+        ``sigma (u_j v_{j+1} - u_{j+1} v_j) T >= 0`` (``u`` the shape minus its mean, ``v`` its
+        velocity, ``sigma`` the start's sense, :meth:`orient`).  Only the sign of the turning
+        is constrained, not its rate: a re-timed loop stays admitted."""
+        j = m
+        nj, nb = self.chain.n_joints, self.basis.size
+        P = p.reshape(nj, nb)
+        Bc = self._Bs - self._Bs.mean(axis=0)
+        u, v = Bc @ P[[j, j + 1]].T, self._dBs @ P[[j, j + 1]].T
+        sig = self.orientation[j] * self.basis.period
+        c = sig * (u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0])
+        if not gradient:
+            return c, None
+        S = Bc.shape[0]
+        J = np.zeros((S, nj, nb))
+        J[:, j] = sig * (Bc * v[:, 1, None] - self._dBs * u[:, 1, None])
+        J[:, j + 1] = sig * (self._dBs * u[:, 0, None] - Bc * v[:, 0, None])
+        return c, J.reshape(S, -1)
+
     def orient(self, p: Array) -> None:
         """Take the turning sense of each neighbouring-joint pair from the loop ``p``."""
         nj, nb = self.chain.n_joints, self.basis.size
@@ -538,6 +603,13 @@ class GaitObjective:
         v = self._dBs @ P.T
         cross = (u[:, :-1] * v[:, 1:] - u[:, 1:] * v[:, :-1]).mean(axis=0)
         self.orientation = np.where(cross >= 0, 1.0, -1.0)
+
+    def winds_once(self, p: Array) -> bool:
+        """Whether the loop ``p`` goes once around: the projection onto every pair of
+        neighbouring joints winds at most once about every point (:func:`max_winding`)."""
+        n = max(WINDING_SAMPLES, 16 * self.basis.size)
+        alpha = self.gait(p).sample(n)
+        return all(max_winding(alpha[:, j : j + 2]) <= 1 for j in range(self.chain.n_joints - 1))
 
     def violation(self, p: Array) -> float:
         """Largest violation of the sampled shape constraints (0 when they hold)."""
@@ -568,9 +640,12 @@ class GaitObjective:
 
 @dataclass
 class GaitOptimum:
-    """The best gait found, its evaluation (:class:`geoswim.kinematic.metric.GaitEvaluation`),
-    the optimiser's ``history`` (one record per iteration: start, iteration, value), the
-    numbers of simulated cycles and gradient evaluations, and whether it was cancelled."""
+    """The best gait found, its evaluation (:class:`geoswim.kinematic.metric.GaitEvaluation`,
+    net motion in the body frame at the start), ``value`` and ``displacement_mean_frame`` (the
+    net motion per cycle in the mean body frame, the objective's; length unit and rad), the
+    leakage (mean frame), the optimiser's ``history`` (one record per iteration: start,
+    iteration, value), the numbers of simulated cycles and gradient evaluations, and whether
+    it was cancelled."""
 
     gait: Gait
     evaluation: GaitEvaluation
@@ -584,6 +659,7 @@ class GaitOptimum:
     seconds: float
     leakage_rotation: float
     leakage_translation: float
+    displacement_mean_frame: Array
     starts: list[dict] = field(default_factory=list)
 
     def summary(self) -> dict:
@@ -596,6 +672,7 @@ class GaitOptimum:
                 "objective_value": self.value,
                 "leakage_rotation_per_cycle": self.leakage_rotation,
                 "leakage_translation_per_cycle": self.leakage_translation,
+                "displacement_per_cycle_mean_frame": self.displacement_mean_frame,
                 "n_simulations": self.n_simulations,
                 "n_gradients": self.n_gradients,
                 "iterations": len(self.history),
@@ -610,13 +687,55 @@ class _Cancelled(Exception):
     pass
 
 
+def max_winding(loop: ArrayLike) -> int:
+    """Largest ``|winding number|`` about any point of the plane of the closed polygon through
+    the points ``loop`` (S, 2) (the last point joins the first).
+
+    The winding number is constant on each face of the plane cut by the polygon and changes by
+    one across an edge; when the polygon crosses itself every face touches a crossing, so the
+    largest value is found among the four points just beside each crossing (winding number by
+    the sum of the signed angles the edges subtend).  A polygon without crossings is simple
+    and winds at most once."""
+    a = np.asarray(loop, dtype=float)
+    d = np.roll(a, -1, axis=0) - a
+    S = a.shape[0]
+
+    def cross(u: Array, v: Array) -> Array:
+        return u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0]
+
+    den = cross(d[:, None], d[None, :])
+    r = a[None, :] - a[:, None]  # r[i, k] = a_k - a_i
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = cross(r, d[None, :]) / den
+        u = cross(r, d[:, None]) / den
+    i, k = np.nonzero((t >= 0) & (t < 1) & (u >= 0) & (u < 1) & (den != 0))
+    keep = (k > i + 1) & ~((i == 0) & (k == S - 1))  # each pair once, neighbours excluded
+    i, k = i[keep], k[keep]
+    if i.size == 0:
+        return 1 if S > 2 else 0
+    X = a[i] + t[i, k, None] * d[i]
+    n1 = np.linalg.norm(d[i], axis=1, keepdims=True)
+    n2 = np.linalg.norm(d[k], axis=1, keepdims=True)
+    e1, e2 = d[i] / n1, d[k] / n2
+    step = 1e-2 * np.minimum(n1, n2)
+    z = np.concatenate([X + step * (s1 * e1 + s2 * e2) for s1 in (-1, 1) for s2 in (-1, 1)])
+    v0 = a[None, :] - z[:, None]
+    v1 = np.roll(a, -1, axis=0)[None, :] - z[:, None]
+    turn = np.arctan2(cross(v0, v1), np.sum(v0 * v1, axis=-1)).sum(axis=1)
+    return int(np.max(np.abs(np.rint(turn / (2 * np.pi)))))
+
+
 def _start(problem: GaitObjective, rng: np.random.Generator) -> Array:
-    """A random valid Fourier loop about a random centre: first harmonic of amplitude about
-    0.6 rad, higher harmonics a fifth of it decaying like 1/k^2, shrunk towards the straight
-    shape until every sampled shape satisfies the shape constraints (loops too thin to turn
-    are drawn again)."""
+    """A seeded valid start: a travelling wave ``alpha_j = c_j + a (cos(w t - j phi), ...)``
+    (first harmonic of random amplitude ``a`` about 0.6 rad, the same for every joint, and a
+    random phase lag ``phi`` per joint between pi/8 and pi/2, so every neighbouring pair
+    traces an ellipse) about a random centre, with small random higher harmonics (a fifth of
+    it, decaying like 1/k^2); shrunk towards the straight shape (or the middle of the joint
+    limits) until every sampled shape satisfies the shape constraints and the loop goes once
+    around."""
     chain, basis = problem.chain, problem.basis
     nj, K = chain.n_joints, basis.order
+    home = chain.offsets
     for _ in range(50):
         if problem.joint_limits is None:
             home = chain.offsets
@@ -625,18 +744,28 @@ def _start(problem: GaitObjective, rng: np.random.Generator) -> Array:
             lo, hi = problem.joint_limits[:, 0], problem.joint_limits[:, 1]
             centre = home = lo + (hi - lo) * rng.uniform(0.3, 0.7, nj)
         amp = rng.normal(0.0, 0.6, (nj, 2, K)) * np.r_[1.0, 0.2 / np.arange(2, K + 1) ** 2]
+        size, lag = rng.uniform(0.3, 0.9), rng.uniform(np.pi / 8, np.pi / 2)
+        ph = rng.uniform(0.0, 2 * np.pi) - lag * np.arange(nj)
+        amp[:, 0, 0], amp[:, 1, 0] = size * np.cos(ph), size * np.sin(ph)
         for _ in range(30):
             gait = FourierGait(centre, amp[:, 0], amp[:, 1], basis.period)
             p = _fourier_params(gait) if basis.kind == "fourier" else problem.params_of(gait)
             problem.orient(p)
-            turning = [problem._turning_family(p, m, False)[0] for m in range(2 * (nj - 1))]
-            if turning and min(np.min(c) for c in turning) <= 0:  # too thin or uneven a loop
-                break
             if all(np.min(c["fun"](p)) > 1e-6 for c in problem.shape_constraints):
-                return p
+                if problem.winds_once(p):
+                    return p
+                break  # the higher harmonics curl the loop: draw again
             amp *= 0.85
             centre = home + 0.9 * (centre - home)
-    raise GeoswimError("no valid start gait found: widen the joint limits")
+    still = problem.params_of(FourierGait(home, np.zeros((nj, 1)), np.zeros((nj, 1))))
+    if not all(np.min(c["fun"](still)) > 0 for c in problem.shape_constraints):
+        raise GeoswimError(
+            "no valid start gait: at the middle of the joint limits non-adjacent links come "
+            f"closer than {CLEARANCE} link lengths; move the joint limits"
+        )
+    raise GeoswimError(
+        "no valid start gait found in 50 seeded draws: try another seed or a lower order"
+    )
 
 
 def _fourier_params(g: FourierGait) -> Array:
@@ -694,11 +823,15 @@ def optimize_gait(
     ``2 order + 1`` points per joint (periodic cubic spline), from ``starts`` seeded random
     starts (the first one ``initial`` if given); see the module docstring for the method.
 
-    ``max_rotation`` [rad] and ``max_translation`` (``length_unit``) bound the per-cycle motion
-    other than the objective's (both ``1e-3`` by default for spatial chains, none for planar
-    ones); ``joint_limits`` gives (low, high) per joint.  ``callback(iteration, value, gait)``
+    The motion is measured in the mean body frame, so the value does not depend on where in
+    the loop the cycle starts.  ``max_rotation`` [rad] and ``max_translation``
+    (``length_unit``) bound the per-cycle motion other than the objective's (``None``: the
+    defaults of the module docstring -- translation objectives ``max_rotation = 1e-3``;
+    spatial rotation objectives both ``1e-3``; planar ``theta`` none; ``math.inf``: no bound);
+    ``joint_limits`` gives (low, high) per joint.  ``callback(iteration, value, gait)``
     runs after every iteration; returning True stops the search, which then returns the best
-    feasible gait so far, flagged ``cancelled``."""
+    feasible gait so far, flagged ``cancelled`` (if none met the leakage bounds yet, the best
+    valid one, its leakage in ``leakage_rotation`` / ``leakage_translation``)."""
     from geoswim.kinematic.metric import evaluate_gait, power_metric
 
     if not isinstance(chain, LinkChain):
@@ -716,11 +849,10 @@ def optimize_gait(
         minimum=8,
     )
     rotation = direction.startswith("theta")
-    if not chain.planar:  # spatial: pure motions by default
-        if max_rotation is None:
-            max_rotation = PURE_TOLERANCE
-        if max_translation is None and rotation:
-            max_translation = PURE_TOLERANCE
+    if max_rotation is None and (not rotation or not chain.planar):
+        max_rotation = PURE_TOLERANCE  # translation: no net rotation; spatial turn: about one axis
+    if max_translation is None and rotation and not chain.planar:
+        max_translation = PURE_TOLERANCE  # spatial rotation: a pure rotation
     max_rotation = _bound("max_rotation", max_rotation)
     max_translation = _bound("max_translation", max_translation)
     problem = GaitObjective(
@@ -741,20 +873,25 @@ def optimize_gait(
     history: list[dict] = []
     runs: list[dict] = []
     best: dict = {"value": -math.inf, "p": None}
+    valid: dict = {"value": -math.inf, "p": None}  # leakage bounds not met: kept for a cancel
     cancelled = False
     tol = 1e-7
 
-    def feasible(p: Array) -> bool:
-        """Constraints met at the samples and every shape valid on a dense sample."""
+    def feasible(p: Array, leak: bool = True) -> bool:
+        """Constraints met at the samples, every shape valid on a dense sample, the loop
+        once around (displacement objectives) and (``leak``) the leakage bounds met."""
         return (
             problem.violation(p) <= tol
-            and problem.leak_ok(p)
+            and (not leak or problem.leak_ok(p))
             and bool(np.all(chain.valid_shapes(problem.gait(p).sample(DENSE_SAMPLES))))
+            and (objective == "efficiency" or problem.winds_once(p))
         )
 
     def consider(p: Array, value: float) -> None:
         if value > best["value"] and feasible(p):
             best.update(value=value, p=p.copy())
+        elif best["p"] is None and value > valid["value"] and feasible(p, leak=False):
+            valid.update(value=value, p=p.copy())
 
     stages = (100.0, 10.0, 1.0) if problem.leak_constraints else (1.0,)
     limits = threadpool_limits(1)  # small dense algebra: threads only contend
@@ -812,6 +949,8 @@ def optimize_gait(
             cancelled = True
             break
     limits.unregister()
+    if best["p"] is None and cancelled and valid["p"] is not None:
+        best = valid  # cancelled before the leakage bounds were met: its leakage is reported
     if best["p"] is None:
         raise GeoswimError(
             "no start reached a gait that satisfies the constraints: "
@@ -820,7 +959,8 @@ def optimize_gait(
     p = best["p"]
     gait = problem.gait(p)
     evaluation = evaluate_gait(chain, gait, direction=direction, length_unit=length_unit)
-    leak_r, leak_t = problem.leakage(np.asarray(evaluation.displacement_per_cycle))
+    frame = problem.evaluate(p, False).frame
+    leak_r, leak_t = problem.leakage(frame)
     return GaitOptimum(
         gait=gait,
         evaluation=evaluation,
@@ -834,5 +974,6 @@ def optimize_gait(
         seconds=time.perf_counter() - t0,
         leakage_rotation=leak_r,
         leakage_translation=leak_t,
+        displacement_mean_frame=frame,
         starts=runs,
     )
