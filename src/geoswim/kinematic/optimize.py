@@ -62,7 +62,14 @@ Inequalities at ``4 (2K + 1)`` or more sampled times, enforced by SLSQP:
   net motion.  The sideways translation is then reported (``leakage_translation``) but not
   bounded unless ``max_translation`` is given.  A spatial rotation objective bounds the
   other rotations and the translation by ``PURE_TOLERANCE`` (a pure rotation); a planar
-  one (``theta``) bounds nothing.  ``inf`` removes a bound.
+  one (``theta``) bounds nothing.  ``inf`` removes a bound;
+* displacement objectives only: each loop projected onto a pair of neighbouring joints turns
+  about its mean shape in one sense (the start's), ``sigma (u_j v_{j+1} - u_{j+1} v_j) >= 0``
+  with ``u`` the shape minus its mean and ``v`` its velocity.  Only the sign of the turning
+  is bound, not its rate, so every ellipse and every travelling wave is admitted, and a
+  convex loop whatever its timing (its mean shape lies inside it); loops that are not
+  star-shaped about their mean shape are not searched.  It keeps SLSQP from sliding into
+  loops run twice, which the check below would reject.
 
 Checked on the result and on every iterate kept (not an SLSQP constraint):
 
@@ -757,6 +764,8 @@ def _start(problem: GaitObjective, rng: np.random.Generator) -> Array:
                 break  # the higher harmonics curl the loop: draw again
             amp *= 0.85
             centre = home + 0.9 * (centre - home)
+    if problem.joint_limits is not None:
+        home = problem.joint_limits.mean(axis=1)
     still = problem.params_of(FourierGait(home, np.zeros((nj, 1)), np.zeros((nj, 1))))
     if not all(np.min(c["fun"](still)) > 0 for c in problem.shape_constraints):
         raise GeoswimError(
