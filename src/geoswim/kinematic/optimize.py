@@ -82,7 +82,9 @@ Checked on the result and on every iterate kept (not an SLSQP constraint):
   multiplies the motion and the path length alike.
 
 Starts are seeded travelling waves (:func:`_start`) shrunk until valid, so results are
-deterministic; the best feasible optimum wins and is evaluated by
+deterministic; the best feasible optimum wins.  A planar Fourier optimum is returned started
+at the phase where the reference link points along its mean heading (:func:`_align_phase`),
+so that its body frame at the start is the mean body frame; it is evaluated by
 :func:`geoswim.kinematic.metric.evaluate_gait` (in the start frame; the mean-frame motion is
 ``GaitOptimum.displacement_mean_frame``).
 """
@@ -777,6 +779,33 @@ def _start(problem: GaitObjective, rng: np.random.Generator) -> Array:
     )
 
 
+def _align_phase(chain: LinkChain, gait: FourierGait, steps: int = 1024) -> FourierGait:
+    """The same loop started at the phase ``t0`` where the reference link's heading equals
+    its circular mean over the cycle, so that the body frame at the start is the mean body
+    frame (planar chains): ``alpha(t + t0)``, exact for a Fourier gait.  The heading is
+    simulated at ``steps`` steps and ``t0`` linearly interpolated between them (an error in
+    ``t0`` turns the motion by ``theta_dot dt0``; its component along it changes to second
+    order)."""
+    from geoswim.kinematic.simulate import simulate_gait
+
+    tr = simulate_gait(chain, gait, steps_per_cycle=steps)
+    R = tr.rotations
+    heading = np.unwrap(np.arctan2(R[:, 1, 0], R[:, 0, 0]))
+    mean = math.atan2(float(np.mean(np.sin(heading[1:]))), float(np.mean(np.cos(heading[1:]))))
+    f = np.angle(np.exp(1j * (heading - mean)))  # wrapped to (-pi, pi]
+    k = np.nonzero((f[:-1] <= 0) & (f[1:] > 0) | (f[:-1] >= 0) & (f[1:] < 0))[0]
+    if k.size == 0:
+        return gait
+    i = int(k[0])
+    t0 = float(tr.t[i] + (tr.t[i + 1] - tr.t[i]) * f[i] / (f[i] - f[i + 1]))
+    w = 2 * np.pi * np.arange(1, gait.order + 1) * t0 / gait.period
+    c, s = np.cos(w), np.sin(w)
+    return FourierGait(
+        gait.offset, gait.cos * c + gait.sin * s, gait.sin * c - gait.cos * s, gait.period,
+        gait.name,
+    )  # fmt: skip
+
+
 def _fourier_params(g: FourierGait) -> Array:
     return np.hstack([g.offset[:, None], g.cos, g.sin]).reshape(-1)
 
@@ -966,6 +995,8 @@ def optimize_gait(
             "loosen max_rotation / max_translation or add starts"
         )
     p = best["p"]
+    if chain.planar and basis == "fourier":  # start where the start frame is the mean frame
+        p = _fourier_params(_align_phase(chain, problem.gait(p)))
     gait = problem.gait(p)
     evaluation = evaluate_gait(chain, gait, direction=direction, length_unit=length_unit)
     frame = problem.evaluate(p, False).frame
@@ -973,7 +1004,7 @@ def optimize_gait(
     return GaitOptimum(
         gait=gait,
         evaluation=evaluation,
-        value=float(best["value"]),
+        value=float(problem.value(p)),
         objective=objective,
         direction=direction,
         history=history,
