@@ -362,7 +362,8 @@ def test_optimisation_jobs_report_progress_finish_and_cancel():
     # the same search run directly gives the same optimum (seeded, deterministic)
     initial = build_gait(req["gait"], np.zeros(2))
     ref = optimize_gait(purcell(), direction="x", order=2, starts=1, seed=0, initial=initial)
-    assert done["result"]["value"] == pytest.approx(ref.value, rel=1e-9)
+    # to the optimiser's tolerance: BLAS kernels may round differently in the job's thread
+    assert done["result"]["value"] == pytest.approx(ref.value, rel=1e-6)
     assert done["result"]["value"] >= abs(
         compute.simulate({"swimmer": PURCELL, "gait": req["gait"], "cycles": 1})["per_cycle"][0]
     )
