@@ -11,33 +11,77 @@ only times steps are forced to hit are the field's switching instants.
 :func:`integrate_batch` runs many trajectories (different parameters, fields, initial states,
 output times) in one call, in parallel over cores (one compiled worker per thread, pulling
 trajectories from a shared atomic counter: dynamic scheduling); the right-hand side
-(``kernel.kernel_rates``, closed form for two links) works in preallocated arrays, so a step
-allocates nothing.
+(:mod:`geoswim.magnetic._compiled.kernel`, closed form for two links) works in preallocated
+arrays, so a step allocates nothing.
 :func:`solve_ivp_reference` is the SciPy path, for user callables, non-uniform fields and
 verification.
+
+Calling convention (shared by every compiled kernel of the package; see "Compiled kernels"
+in the architecture notes).  The compiled entry point takes a few named tuples instead of a
+long positional list, each built and checked once on the Python side by :func:`pack_batch`:
+
+* the model, ``Chains(params (B, 7N+4), n_links)`` or ``TwoLinkChains(params (B, 18))``
+  (rows ``NondimChain.packed``, layout in :mod:`~geoswim.magnetic._compiled.kernel`);
+* the inputs, ``Runs(q0 (B, N+2), t0 (B,), t_eval (B, m), segments (B, S, 10),
+  n_segments (B,) int64)``;
+* the solver settings, ``DP5(rtol, atol, max_steps)`` or ``DP8(...)``;
+* the outputs, ``Results(states (B, m, N+2), status (B,) int64, nfev (B,) int64)``, and one
+  ``Work`` tuple of scratch arrays per worker thread.
+
+Every array is float64 (counts int64) and C-contiguous, so each kernel has one signature per
+model kind and method.  The *types* of the model and settings tuples choose the code at compile
+time (``numba.extending.overload``): a two-link DP8 run compiles neither the DP5 stepper nor the
+general N-link right-hand side.  :func:`integrate_packed` refuses a wrong layout with a
+:class:`~geoswim.core.errors.GeoswimError` before anything is compiled.
 """
 
 from __future__ import annotations
 
+import inspect
 import itertools
 import math
+import threading
+from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
+from typing import Any, NamedTuple
 
 import numba
 import numpy as np
 from numba import njit, types
 from numba.core import cgutils
-from numba.extending import intrinsic
+from numba.extending import intrinsic, overload
 from numpy.typing import ArrayLike, NDArray
 from scipy.integrate import DOP853, RK45, solve_ivp
 
 from geoswim.core.errors import GeoswimError
 from geoswim.core.validate import tolerance
 from geoswim.magnetic import dynamics
-from geoswim.magnetic._compiled.kernel import SEG_COLS, field_at, kernel_rates
+from geoswim.magnetic._compiled.kernel import (
+    CARGO_END,
+    SEG_COLS,
+    field_at,
+    kernel_rates,
+    n_params,
+    rates_two_link,
+)
 from geoswim.magnetic.model import NondimChain
 
-__all__ = ["METHODS", "STATUS_REASONS", "failure_message", "integrate_batch", "solve_ivp_reference"]
+__all__ = [
+    "DP5",
+    "DP8",
+    "METHODS",
+    "STATUS_REASONS",
+    "Chains",
+    "Results",
+    "Runs",
+    "TwoLinkChains",
+    "Work",
+    "failure_message",
+    "integrate_batch",
+    "integrate_packed",
+    "pack_batch",
+    "solve_ivp_reference",
+]
 
 #: Why a trajectory of :func:`integrate_batch` stopped, by its non-zero status.
 STATUS_REASONS = {
@@ -63,9 +107,101 @@ def failure_message(status: ArrayLike, what: str = "trajectories") -> str:
 
 
 Array = NDArray[np.float64]
+IntArray = NDArray[np.int64]
 
-#: Compiled methods and their error-estimator orders.
-METHODS = {"DP5": 0, "DP8": 1}
+
+# -- the packed arguments ----------------------------------------------------------------------
+
+
+class Chains(NamedTuple):
+    """Any chains of ``n_links`` links: ``params (B, 7N+4)``, one ``NondimChain.packed`` row per
+    trajectory; a row of two links without cargo takes the closed form, every other row the
+    general right-hand side (:func:`~geoswim.magnetic._compiled.kernel.kernel_rates`)."""
+
+    params: Array
+    n_links: int
+
+
+class TwoLinkChains(NamedTuple):
+    """Two-link chains without cargo: ``params (B, 18)``; only the closed form
+    (:func:`~geoswim.magnetic._compiled.kernel.rates_two_link`) is compiled."""
+
+    params: Array
+
+
+class Runs(NamedTuple):
+    """What each trajectory ``b`` integrates: from ``q0[b]`` at ``t0[b]``, outputs at
+    ``t_eval[b]``, in the field of the first ``n_segments[b]`` rows of ``segments[b]``."""
+
+    q0: Array
+    t0: Array
+    t_eval: Array
+    segments: Array
+    n_segments: IntArray
+
+
+class DP5(NamedTuple):
+    """Settings of the Dormand-Prince 5(4) method: tolerances and the cap on attempted steps
+    per trajectory."""
+
+    rtol: float
+    atol: float
+    max_steps: int
+
+
+class DP8(NamedTuple):
+    """Settings of the DOP853 8(5,3) method (fields as :class:`DP5`)."""
+
+    rtol: float
+    atol: float
+    max_steps: int
+
+
+class Results(NamedTuple):
+    """Filled by the kernel: ``states[b, j] = y_b(t_eval[b, j])``, ``status[b]`` (0 ok, 1 too
+    many steps, 2 step underflow or non-finite state) and ``nfev[b]`` right-hand sides."""
+
+    states: Array
+    status: IntArray
+    nfev: IntArray
+
+
+class Work(NamedTuple):
+    """Scratch arrays of one worker thread for states of ``n = N+2`` entries: stages ``K (16,
+    n)``, dense-output coefficients ``F (7, n)``, vectors ``(n,)``, and the general right-hand
+    side's ``A (n, n)``, ``Q (n,)``, ``W (N+5, 3)``."""
+
+    K: Array
+    F: Array
+    y: Array
+    ynew: Array
+    ytmp: Array
+    err: Array
+    err3: Array
+    sc: Array
+    f: Array
+    fnew: Array
+    A: Array
+    Q: Array
+    W: Array
+
+    @classmethod
+    def allocate(cls, n_links: int) -> Work:
+        """Scratch for chains of ``n_links`` links."""
+        n = n_links + 2
+        vec = [np.empty(n) for _ in range(8)]
+        return cls(
+            np.zeros((16, n)),
+            np.empty((7, n)),
+            *vec,
+            np.empty((n, n)),
+            np.empty(n),
+            np.empty((n_links + 5, 3)),
+        )
+
+
+#: Compiled methods by name: the settings tuple of each.
+METHODS: dict[str, type[DP5] | type[DP8]] = {"DP5": DP5, "DP8": DP8}
 
 _C5 = np.ascontiguousarray(RK45.C, dtype=float)
 _A5 = np.ascontiguousarray(RK45.A, dtype=float)
@@ -84,13 +220,49 @@ _E58 = np.ascontiguousarray(DOP853.E5, dtype=float)
 _D8 = np.ascontiguousarray(DOP853.D, dtype=float)
 
 
-@njit(cache=True, _nrt=False)
-def _rhs(t, y, P, N, seg, k, A, Q, W, out):
+def _by_type(doc: str, impls: dict[type, Callable[..., Any]]) -> Callable[..., Any]:
+    """A function that runs ``impls[type of its first argument]``.  In compiled code the choice
+    is made while numba types the caller (``numba.extending.overload``), so only the
+    implementation a call needs is compiled; in Python (``NUMBA_DISABLE_JIT=1``) at each call.
+    Every implementation has the same parameters."""
+    sig = inspect.signature(next(iter(impls.values())))
+
+    def generic(*args: Any) -> Any:
+        return impls[type(args[0])](*args)
+
+    def choose(*args: Any) -> Callable[..., Any] | None:
+        ty = args[0]
+        for cls, impl in impls.items():
+            if isinstance(ty, types.BaseNamedTuple) and ty.instance_class is cls:
+                return impl
+        return None
+
+    generic.__doc__ = doc
+    generic.__signature__ = choose.__signature__ = sig  # type: ignore[attr-defined]
+    overload(generic, jit_options={"_nrt": False})(choose)
+    return generic
+
+
+# -- the right-hand side, chosen by the model's type -----------------------------------------
+
+
+def _rates_two_link(chains, p, t, y, seg, k, work, out):
     bx, by = field_at(t, seg, k)
-    kernel_rates(y, bx, by, P, N, A, Q, W, out)
+    rates_two_link(y, bx, by, p, out)
 
 
-@njit(cache=True)
+def _rates_any(chains, p, t, y, seg, k, work, out):
+    bx, by = field_at(t, seg, k)
+    kernel_rates(y, bx, by, p, chains.n_links, work.A, work.Q, work.W, out)
+
+
+_rates = _by_type(
+    "``out = y'(t)`` for the chain with packed parameters ``p`` in field segment ``k``.",
+    {TwoLinkChains: _rates_two_link, Chains: _rates_any},
+)
+
+
+@njit(cache=True, _nrt=False)
 def _rms(v, n):
     acc = 0.0
     for i in range(n):
@@ -99,8 +271,10 @@ def _rms(v, n):
 
 
 @njit(cache=True, _nrt=False)
-def _stages(tab_a, tab_c, s0, s1, t, hh, y, K, ytmp, P, N, seg, k, A, Q, W):
+def _stages(tab_a, tab_c, s0, s1, t, hh, y, chains, p, seg, k, work):
     """Runge-Kutta stages ``s0 <= s < s1``: ``K[s] = f(t + c_s h, y + h sum_r a_sr K[r])``."""
+    K = work.K
+    ytmp = work.ytmp
     n = y.size
     for s in range(s0, s1):
         for i in range(n):
@@ -108,7 +282,7 @@ def _stages(tab_a, tab_c, s0, s1, t, hh, y, K, ytmp, P, N, seg, k, A, Q, W):
             for r in range(s):
                 acc += tab_a[s, r] * K[r, i]
             ytmp[i] = y[i] + hh * acc
-        _rhs(t + tab_c[s] * hh, ytmp, P, N, seg, k, A, Q, W, K[s])
+        _rates(chains, p, t + tab_c[s] * hh, ytmp, seg, k, work, K[s])
 
 
 @njit(cache=True, _nrt=False)
@@ -121,27 +295,151 @@ def _combine(tab_b, ns, y, K, hh, out):
         out[i] = y[i] + hh * acc
 
 
-@njit(cache=True)
-def _integrate_one(method, y0, t0, t_eval, P, N, seg, nseg, rtol, atol, max_steps, Y):
-    """Integrate one trajectory; fill ``Y[j] = y(t_eval[j])``.  Returns (status, nfev).
+# -- the method's parts, chosen by the settings' type ----------------------------------------
 
-    status 0: success; 1: ``max_steps`` exceeded; 2: step size underflow / non-finite state.
-    """
+
+def _order_dp5(settings):
+    return 4.0, -1.0 / 5.0
+
+
+def _order_dp8(settings):
+    return 7.0, -1.0 / 8.0
+
+
+_order = _by_type(
+    "``(order, exponent)``: the order of the error estimate for the initial step and the "
+    "exponent ``-1/(q+1)`` of the step-size factor.",
+    {DP5: _order_dp5, DP8: _order_dp8},
+)
+
+
+def _step_dp5(settings, chains, p, seg, k, t, tn, hh, y, work):
+    K, ynew, fnew, sc, err = work.K, work.ynew, work.fnew, work.sc, work.err
+    rtol, atol = settings.rtol, settings.atol
+    n = y.size
+    _stages(_A5, _C5, 1, 6, t, hh, y, chains, p, seg, k, work)
+    _combine(_B5, 6, y, K, hh, ynew)
+    _rates(chains, p, tn, ynew, seg, k, work, fnew)
+    for i in range(n):
+        K[6, i] = fnew[i]
+        acc = 0.0
+        for r in range(7):
+            acc += _E5[r] * K[r, i]
+        sc[i] = atol + max(abs(y[i]), abs(ynew[i])) * rtol
+        err[i] = hh * acc / sc[i]
+    return _rms(err, n), 6
+
+
+def _step_dp8(settings, chains, p, seg, k, t, tn, hh, y, work):
+    K, ynew, fnew = work.K, work.ynew, work.fnew
+    rtol, atol = settings.rtol, settings.atol
+    n = y.size
+    _stages(_A8, _C8, 1, 12, t, hh, y, chains, p, seg, k, work)
+    _combine(_B8, 12, y, K, hh, ynew)
+    _rates(chains, p, tn, ynew, seg, k, work, fnew)
+    e5 = 0.0
+    e3 = 0.0
+    for i in range(n):
+        K[12, i] = fnew[i]
+        a5 = 0.0
+        a3 = 0.0
+        for r in range(13):
+            a5 += _E58[r] * K[r, i]
+            a3 += _E38[r] * K[r, i]
+        s_ = atol + max(abs(y[i]), abs(ynew[i])) * rtol
+        e5 += (a5 / s_) ** 2
+        e3 += (a3 / s_) ** 2
+    if e5 == 0.0 and e3 == 0.0:
+        return 0.0, 12
+    return hh * e5 / math.sqrt((e5 + 0.01 * e3) * n), 12
+
+
+_step = _by_type(
+    "One step ``t -> tn = t + hh`` from ``y`` with ``work.K[0] = f(t, y)``: the new state in "
+    "``work.ynew``, its rate in ``work.fnew``; returns ``(error norm, right-hand sides)``.",
+    {DP5: _step_dp5, DP8: _step_dp8},
+)
+
+
+def _dense_dp5(settings, chains, p, seg, k, t, tn, hh, y, work, t_eval, j, Y):
+    K = work.K
+    n = y.size
+    m = t_eval.size
+    while j < m and t_eval[j] <= tn:
+        x = (t_eval[j] - t) / hh
+        for i in range(n):
+            acc = 0.0
+            xp = 1.0
+            for q in range(4):
+                xp *= x
+                qv = 0.0
+                for r in range(7):
+                    qv += K[r, i] * _P5[r, q]
+                acc += qv * xp
+            Y[j, i] = y[i] + hh * acc
+        j += 1
+    return j, 0
+
+
+def _dense_dp8(settings, chains, p, seg, k, t, tn, hh, y, work, t_eval, j, Y):
+    K, F, ynew, fnew = work.K, work.F, work.ynew, work.fnew
+    n = y.size
+    m = t_eval.size
+    _stages(_A8, _C8, 13, 16, t, hh, y, chains, p, seg, k, work)
+    for i in range(n):
+        dy = ynew[i] - y[i]
+        F[0, i] = dy
+        F[1, i] = hh * K[0, i] - dy
+        F[2, i] = 2 * dy - hh * (fnew[i] + K[0, i])
+        for q in range(4):
+            acc = 0.0
+            for r in range(16):
+                acc += _D8[q, r] * K[r, i]
+            F[3 + q, i] = hh * acc
+    while j < m and t_eval[j] <= tn:
+        x = (t_eval[j] - t) / hh
+        for i in range(n):
+            acc = 0.0
+            for q in range(6, -1, -1):
+                acc += F[q, i]
+                if (6 - q) % 2 == 0:
+                    acc *= x
+                else:
+                    acc *= 1.0 - x
+            Y[j, i] = y[i] + acc
+        j += 1
+    return j, 3
+
+
+_dense = _by_type(
+    "States at the requested times ``t_eval[j:]`` inside ``(t, tn]`` from the dense output of "
+    "the accepted step into the rows of ``Y``; returns ``(next j, right-hand sides)``.",
+    {DP5: _dense_dp5, DP8: _dense_dp8},
+)
+
+
+# -- the driver, shared by both methods and every model --------------------------------------
+
+
+@njit(cache=True, _nrt=False)
+def _integrate_one(chains, settings, runs, b, out, work):
+    """Integrate trajectory ``b``; fill ``out.states[b, j] = y(t_eval[b, j])``.  Returns
+    ``(status, nfev)``: status 0 success, 1 ``max_steps`` exceeded, 2 step size underflow or
+    non-finite state."""
+    p = chains.params[b]
+    y0 = runs.q0[b]
+    t0 = runs.t0[b]
+    t_eval = runs.t_eval[b]
+    seg = runs.segments[b]
+    nseg = runs.n_segments[b]
+    Y = out.states[b]
+    rtol, atol, max_steps = settings.rtol, settings.atol, settings.max_steps
+    K, y, ynew, ytmp = work.K, work.y, work.ynew, work.ytmp
+    err, err3, sc, f, fnew = work.err, work.err3, work.sc, work.f, work.fnew
     n = y0.size
     m = t_eval.size
-    K = np.zeros((16, n))
-    y = y0.copy()
-    ynew = np.empty(n)
-    ytmp = np.empty(n)
-    err = np.empty(n)
-    err3 = np.empty(n)
-    sc = np.empty(n)
-    f = np.empty(n)
-    fnew = np.empty(n)
-    F = np.empty((7, n))
-    A = np.empty((n, n))
-    Q = np.empty(n)
-    W = np.empty((N + 5, 3))
+    for i in range(n):
+        y[i] = y0[i]
     nfev = 0
     t = t0
     k = 0
@@ -155,9 +453,8 @@ def _integrate_one(method, y0, t0, t_eval, P, N, seg, nseg, rtol, atol, max_step
     if j >= m:
         return 0, 0
     t_end = t_eval[m - 1]
-    expo = -1.0 / 5.0 if method == 0 else -1.0 / 8.0
-    order = 4.0 if method == 0 else 7.0
-    _rhs(t, y, P, N, seg, k, A, Q, W, f)
+    order, expo = _order(settings)
+    _rates(chains, p, t, y, seg, k, work, f)
     nfev += 1
     # initial step (Hairer et al. II.4; SciPy's select_initial_step)
     for i in range(n):
@@ -170,7 +467,7 @@ def _integrate_one(method, y0, t0, t_eval, P, N, seg, nseg, rtol, atol, max_step
     h0 = min(h0, t_end - t)
     for i in range(n):
         ytmp[i] = y[i] + h0 * f[i]
-    _rhs(t + h0, ytmp, P, N, seg, k, A, Q, W, fnew)
+    _rates(chains, p, t + h0, ytmp, seg, k, work, fnew)
     nfev += 1
     for i in range(n):
         err[i] = (fnew[i] - f[i]) / sc[i]
@@ -199,40 +496,8 @@ def _integrate_one(method, y0, t0, t_eval, P, N, seg, nseg, rtol, atol, max_step
             hh = tn - t
             for i in range(n):
                 K[0, i] = f[i]
-            if method == 0:
-                _stages(_A5, _C5, 1, 6, t, hh, y, K, ytmp, P, N, seg, k, A, Q, W)
-                _combine(_B5, 6, y, K, hh, ynew)
-                _rhs(tn, ynew, P, N, seg, k, A, Q, W, fnew)
-                nfev += 6
-                for i in range(n):
-                    K[6, i] = fnew[i]
-                    acc = 0.0
-                    for r in range(7):
-                        acc += _E5[r] * K[r, i]
-                    sc[i] = atol + max(abs(y[i]), abs(ynew[i])) * rtol
-                    err[i] = hh * acc / sc[i]
-                enorm = _rms(err, n)
-            else:
-                _stages(_A8, _C8, 1, 12, t, hh, y, K, ytmp, P, N, seg, k, A, Q, W)
-                _combine(_B8, 12, y, K, hh, ynew)
-                _rhs(tn, ynew, P, N, seg, k, A, Q, W, fnew)
-                nfev += 12
-                e5 = 0.0
-                e3 = 0.0
-                for i in range(n):
-                    K[12, i] = fnew[i]
-                    a5 = 0.0
-                    a3 = 0.0
-                    for r in range(13):
-                        a5 += _E58[r] * K[r, i]
-                        a3 += _E38[r] * K[r, i]
-                    s_ = atol + max(abs(y[i]), abs(ynew[i])) * rtol
-                    e5 += (a5 / s_) ** 2
-                    e3 += (a3 / s_) ** 2
-                if e5 == 0.0 and e3 == 0.0:
-                    enorm = 0.0
-                else:
-                    enorm = hh * e5 / math.sqrt((e5 + 0.01 * e3) * n)
+            enorm, nf = _step(settings, chains, p, seg, k, t, tn, hh, y, work)
+            nfev += nf
             if not math.isfinite(enorm):
                 h = hh * 0.2
                 rejected = True
@@ -245,52 +510,16 @@ def _integrate_one(method, y0, t0, t_eval, P, N, seg, nseg, rtol, atol, max_step
                 break
             h = hh * max(0.2, 0.9 * enorm**expo)
             rejected = True
-        # dense output for requested times in (t, tn]
         if j < m and t_eval[j] <= tn:
-            if method == 1:
-                _stages(_A8, _C8, 13, 16, t, hh, y, K, ytmp, P, N, seg, k, A, Q, W)
-                nfev += 3
-                for i in range(n):
-                    dy = ynew[i] - y[i]
-                    F[0, i] = dy
-                    F[1, i] = hh * K[0, i] - dy
-                    F[2, i] = 2 * dy - hh * (fnew[i] + K[0, i])
-                    for p in range(4):
-                        acc = 0.0
-                        for r in range(16):
-                            acc += _D8[p, r] * K[r, i]
-                        F[3 + p, i] = hh * acc
-            while j < m and t_eval[j] <= tn:
-                x = (t_eval[j] - t) / hh
-                if method == 0:
-                    for i in range(n):
-                        acc = 0.0
-                        xp = 1.0
-                        for p in range(4):
-                            xp *= x
-                            qv = 0.0
-                            for r in range(7):
-                                qv += K[r, i] * _P5[r, p]
-                            acc += qv * xp
-                        Y[j, i] = y[i] + hh * acc
-                else:
-                    for i in range(n):
-                        acc = 0.0
-                        for p in range(6, -1, -1):
-                            acc += F[p, i]
-                            if (6 - p) % 2 == 0:
-                                acc *= x
-                            else:
-                                acc *= 1.0 - x
-                        Y[j, i] = y[i] + acc
-                j += 1
+            j, nf = _dense(settings, chains, p, seg, k, t, tn, hh, y, work, t_eval, j, Y)
+            nfev += nf
         t = tn
         for i in range(n):
             y[i] = ynew[i]
             f[i] = fnew[i]
         if t >= bound and k + 1 < nseg and seg[k + 1, 0] <= t:
             k += 1
-            _rhs(t, y, P, N, seg, k, A, Q, W, f)
+            _rates(chains, p, t, y, seg, k, work, f)
             nfev += 1
         for i in range(n):
             if not math.isfinite(y[i]):
@@ -314,53 +543,72 @@ def _fetch_add(typingctx, counter):
     return types.int64(counter), codegen
 
 
-@njit(cache=True, nogil=True)
-def _worker(method, Y0, T0, TE, PP, N, SEG, NSEG, rtol, atol, max_steps, OUT, STATUS, NFEV, nxt):
+@njit(cache=True, nogil=True, _nrt=False)
+def _worker(chains, settings, runs, out, work, counter):
     """One worker of a batch: integrate the next trajectory from the shared atomic counter
-    ``nxt[0]`` until none is left.  Several workers run at once in threads (the GIL is
+    ``counter[0]`` until none is left.  Several workers run at once in threads (the GIL is
     released), so trajectories whose costs differ by 10x (1 Hz vs 100 Hz) or a core slowed by
     other processes never leave a thread idle while work remains (dynamic scheduling)."""
-    B = Y0.shape[0]
-    b = _fetch_add(nxt)
+    B = runs.q0.shape[0]
+    b = _fetch_add(counter)
     while b < B:
-        st, nf = _integrate_one(
-            method,
-            Y0[b],
-            T0[b],
-            TE[b],
-            PP[b],
-            N,
-            SEG[b],
-            NSEG[b],
-            rtol,
-            atol,
-            max_steps,
-            OUT[b],
-        )
-        STATUS[b] = st
-        NFEV[b] = nf
-        b = _fetch_add(nxt)
+        st, nf = _integrate_one(chains, settings, runs, b, out, work)
+        out.status[b] = st
+        out.nfev[b] = nf
+        b = _fetch_add(counter)
 
 
-def _run_workers(workers: int, *args: object) -> None:
-    """Run ``workers`` copies of :func:`_worker` on ``args``: in this thread for one, else in
-    that many threads."""
+_LOCAL = threading.local()
+
+
+def _thread_work(n_links: int) -> Work:
+    """This thread's :class:`Work` for ``n_links`` links, kept between calls (a single
+    trajectory's call then allocates nothing for it)."""
+    cache: dict[int, Work] = _LOCAL.__dict__.setdefault("work", {})
+    if n_links not in cache:
+        cache[n_links] = Work.allocate(n_links)
+    return cache[n_links]
+
+
+def _run_workers(
+    chains: Chains | TwoLinkChains,
+    settings: DP5 | DP8,
+    runs: Runs,
+    out: Results,
+    n_links: int,
+) -> None:
+    """Run :func:`_worker` on ``min(threads, B)`` threads (in this thread for one), each with
+    its own :class:`Work`."""
+    workers = min(numba.get_num_threads(), runs.q0.shape[0])
+    counter = np.zeros(1, dtype=np.int64)
     if workers <= 1:
-        _worker(*args)
+        _worker(chains, settings, runs, out, _thread_work(n_links), counter)
         return
     with ThreadPoolExecutor(max_workers=workers) as pool:
-        for fut in [pool.submit(_worker, *args) for _ in range(workers)]:
+        futures = [
+            pool.submit(_worker, chains, settings, runs, out, Work.allocate(n_links), counter)
+            for _ in range(workers)
+        ]
+        for fut in futures:
             fut.result()
 
 
+def _kernel_array(arr: NDArray[Any]) -> NDArray[Any]:
+    """``arr`` itself when it is C-contiguous and writable, else a copy that is: every call
+    then has one compiled signature (numba types read-only and strided arrays apart)."""
+    if arr.flags.c_contiguous and arr.flags.writeable:
+        return arr
+    return np.array(arr, order="C")
+
+
 def _broadcast(name: str, a: ArrayLike, B: int, shape: tuple[int, ...]) -> Array:
-    """``a`` as a fresh writable C-ordered ``(B, *shape)`` array (one compiled signature)."""
+    """``a`` as a writable C-ordered float64 ``(B, *shape)`` array."""
     arr = np.asarray(a, dtype=float)
     if arr.shape == shape:
-        arr = np.broadcast_to(arr, (B, *shape))
+        arr = arr.reshape(1, *shape) if B == 1 else np.broadcast_to(arr, (B, *shape))
     if arr.shape != (B, *shape):
         raise GeoswimError(f"{name} must have shape {shape} or {(B, *shape)}, got {arr.shape}")
-    return np.array(arr, dtype=float, order="C")
+    return _kernel_array(arr)
 
 
 def _segment_tables(segments: ArrayLike | list) -> Array | list[Array]:
@@ -378,7 +626,7 @@ def _segment_tables(segments: ArrayLike | list) -> Array | list[Array]:
     return tables
 
 
-def _pad_segments(tables: Array | list[Array], B: int) -> tuple[Array, NDArray[np.int64]]:
+def _pad_segments(tables: Array | list[Array], B: int) -> tuple[Array, IntArray]:
     """``(SEG, NSEG)``: the tables padded to a common length ``S``, ``(B, S, 10)``, and their
     lengths; one table serves all ``B`` trajectories."""
     if len(tables) not in (1, B):
@@ -391,7 +639,7 @@ def _pad_segments(tables: Array | list[Array], B: int) -> tuple[Array, NDArray[n
             or not np.all(np.isfinite(tables[:, :, 1:]))
         ):
             raise bad
-        SEG = np.array(np.broadcast_to(tables, (B, *tables.shape[1:])), order="C")
+        SEG = _kernel_array(np.broadcast_to(tables, (B, *tables.shape[1:])))
         return SEG, np.full(B, tables.shape[1], dtype=np.int64)
     if len(tables) == 1:
         tables = tables * B
@@ -407,6 +655,130 @@ def _pad_segments(tables: Array | list[Array], B: int) -> tuple[Array, NDArray[n
     return SEG, NSEG
 
 
+def pack_batch(
+    params: ArrayLike,
+    segments: ArrayLike | list,
+    q0: ArrayLike,
+    t_eval: ArrayLike,
+    *,
+    t0: float | ArrayLike = 0.0,
+    method: str = "DP8",
+    rtol: float = 1e-8,
+    atol: float = 1e-10,
+    max_steps: int = 10_000_000,
+    n_links: int | None = None,
+) -> tuple[Chains | TwoLinkChains, Runs, DP5 | DP8]:
+    """The arguments of :func:`integrate_batch` as the kernel's named tuples ``(chains, runs,
+    settings)``, broadcast to ``B`` trajectories and checked.  Two-link chains without cargo
+    are packed as :class:`TwoLinkChains` (only the closed form compiles), all others as
+    :class:`Chains`."""
+    if method not in METHODS:
+        raise GeoswimError(f"method must be one of {sorted(METHODS)}, got {method!r}")
+    settings = METHODS[method](
+        float(tolerance("rtol", rtol)),
+        float(tolerance("atol", atol, relative=False)),
+        int(max_steps),
+    )
+    PP = np.asarray(params, dtype=float)
+    if PP.ndim == 1:
+        PP = PP[None]
+    N = (PP.shape[1] - 4) // 7 if n_links is None else n_links
+    if PP.shape[1] != n_params(N):
+        raise GeoswimError("packed parameters have the wrong length for the number of links")
+    Q0 = np.asarray(q0, dtype=float)
+    TE = np.asarray(t_eval, dtype=float)
+    tables = _segment_tables(segments)
+    B = max(
+        PP.shape[0],
+        Q0.shape[0] if Q0.ndim == 2 else 1,
+        TE.shape[0] if TE.ndim == 2 else 1,
+        len(tables),
+    )
+    SEG, NSEG = _pad_segments(tables, B)
+    PP = _broadcast("params", PP[0] if PP.shape[0] == 1 else PP, B, (n_params(N),))
+    Q0 = _broadcast("q0", Q0, B, (N + 2,))
+    m = TE.shape[-1]
+    TE = _broadcast("t_eval", TE, B, (m,))
+    T0 = np.broadcast_to(np.asarray(t0, dtype=float), (B,)).copy()
+    if not np.all(np.isfinite(Q0)) or not np.all(np.isfinite(TE)):
+        raise GeoswimError("initial states and output times must be finite")
+    if np.any(np.diff(TE, axis=1) < 0) or np.any(TE[:, 0] < T0):
+        raise GeoswimError("output times must be increasing and not before t0")
+    runs = Runs(Q0, T0, TE, SEG, NSEG)
+    if N == 2 and not PP[:, n_params(2) - 4 + CARGO_END].any():
+        return TwoLinkChains(PP), runs, settings
+    return Chains(PP, int(N)), runs, settings
+
+
+def _layout_error(what: str) -> GeoswimError:
+    return GeoswimError(f"packed kernel arguments: {what} (build them with pack_batch)")
+
+
+def _check_array(name: str, a: object, dtype: type, shape: tuple[int | None, ...]) -> None:
+    """``a`` is a C-contiguous writable ``dtype`` array of ``shape`` (``None``: any size)."""
+    if not isinstance(a, np.ndarray) or a.dtype != dtype:
+        raise _layout_error(f"{name} must be a {np.dtype(dtype).name} array")
+    if a.ndim != len(shape) or any(
+        s is not None and s != d for s, d in zip(shape, a.shape, strict=True)
+    ):
+        want = tuple("*" if s is None else s for s in shape)
+        raise _layout_error(f"{name} must have shape {want}, got {a.shape}")
+    if not (a.flags.c_contiguous and a.flags.writeable):
+        raise _layout_error(f"{name} must be C-contiguous and writable")
+
+
+def _check_layout(chains: object, runs: object, settings: object) -> int:
+    """Refuse anything but the layout :func:`pack_batch` builds; returns the number of
+    links."""
+    if not isinstance(settings, (DP5, DP8)):
+        raise _layout_error("settings must be DP5(...) or DP8(...)")
+    rtol, atol, max_steps = settings
+    if not (isinstance(rtol, float) and isinstance(atol, float)):
+        raise _layout_error("rtol and atol must be floats")
+    if not isinstance(max_steps, int) or isinstance(max_steps, bool) or max_steps < 1:
+        raise _layout_error("max_steps must be a positive integer")
+    if not isinstance(runs, Runs):
+        raise _layout_error("runs must be a Runs tuple")
+    if isinstance(chains, TwoLinkChains):
+        N = 2
+    elif isinstance(chains, Chains):
+        N = chains.n_links
+        if not isinstance(N, int) or isinstance(N, bool) or N < 1:
+            raise _layout_error("n_links must be a positive integer")
+    else:
+        raise _layout_error("chains must be Chains(...) or TwoLinkChains(...)")
+    B = runs.q0.shape[0] if isinstance(runs.q0, np.ndarray) and runs.q0.ndim == 2 else None
+    _check_array("params", chains.params, np.float64, (B, n_params(N)))
+    _check_array("q0", runs.q0, np.float64, (B, N + 2))
+    _check_array("t0", runs.t0, np.float64, (B,))
+    _check_array("t_eval", runs.t_eval, np.float64, (B, None))
+    _check_array("segments", runs.segments, np.float64, (B, None, SEG_COLS))
+    _check_array("n_segments", runs.n_segments, np.int64, (B,))
+    if np.any(runs.n_segments < 1) or np.any(runs.n_segments > runs.segments.shape[1]):
+        raise _layout_error("n_segments must lie in 1..S")
+    if isinstance(chains, TwoLinkChains) and np.any(chains.params[:, n_params(2) - 4 + CARGO_END]):
+        raise _layout_error("TwoLinkChains cannot carry cargo (pack them as Chains)")
+    return N
+
+
+def integrate_packed(chains: Chains | TwoLinkChains, runs: Runs, settings: DP5 | DP8) -> Results:
+    """Run the compiled kernel on arguments packed by :func:`pack_batch` (the layout is
+    checked first; a wrong one raises :class:`~geoswim.core.errors.GeoswimError`)."""
+    return _integrate(chains, runs, settings, _check_layout(chains, runs, settings))
+
+
+def _integrate(
+    chains: Chains | TwoLinkChains, runs: Runs, settings: DP5 | DP8, n_links: int
+) -> Results:
+    """:func:`integrate_packed` on arguments known to have the layout."""
+    B, m = runs.t_eval.shape
+    out = Results(
+        np.empty((B, m, n_links + 2)), np.zeros(B, dtype=np.int64), np.zeros(B, dtype=np.int64)
+    )
+    _run_workers(chains, settings, runs, out, n_links)
+    return out
+
+
 def integrate_batch(
     params: ArrayLike,
     segments: ArrayLike | list,
@@ -419,7 +791,7 @@ def integrate_batch(
     atol: float = 1e-10,
     max_steps: int = 10_000_000,
     n_links: int | None = None,
-) -> tuple[Array, Array, Array]:
+) -> tuple[Array, IntArray, IntArray]:
     """Integrate ``B`` dimensionless trajectories in parallel (compiled).
 
     Parameters
@@ -442,57 +814,21 @@ def integrate_batch(
     ``(Y, status, nfev)``: states ``(B, m, N+2)``, status per trajectory (0 ok, 1 too many
     steps, 2 step underflow or non-finite state) and right-hand-side evaluations.
     """
-    if method not in METHODS:
-        raise GeoswimError(f"method must be one of {sorted(METHODS)}, got {method!r}")
-    rtol = tolerance("rtol", rtol)
-    atol = tolerance("atol", atol, relative=False)
-    PP = np.asarray(params, dtype=float)
-    if PP.ndim == 1:
-        PP = PP[None]
-    N = (PP.shape[1] - 4) // 7 if n_links is None else n_links
-    if PP.shape[1] != 7 * N + 4:
-        raise GeoswimError("packed parameters have the wrong length for the number of links")
-    Q0 = np.asarray(q0, dtype=float)
-    TE = np.asarray(t_eval, dtype=float)
-    tables = _segment_tables(segments)
-    B = max(
-        PP.shape[0],
-        Q0.shape[0] if Q0.ndim == 2 else 1,
-        TE.shape[0] if TE.ndim == 2 else 1,
-        len(tables),
+    chains, runs, settings = pack_batch(
+        params,
+        segments,
+        q0,
+        t_eval,
+        t0=t0,
+        method=method,
+        rtol=rtol,
+        atol=atol,
+        max_steps=max_steps,
+        n_links=n_links,
     )
-    SEG, NSEG = _pad_segments(tables, B)
-    PP = _broadcast("params", PP[0] if PP.shape[0] == 1 else PP, B, (7 * N + 4,))
-    Q0 = _broadcast("q0", Q0, B, (N + 2,))
-    m = TE.shape[-1]
-    TE = _broadcast("t_eval", TE, B, (m,))
-    T0 = np.broadcast_to(np.asarray(t0, dtype=float), (B,)).copy()
-    if not np.all(np.isfinite(Q0)) or not np.all(np.isfinite(TE)):
-        raise GeoswimError("initial states and output times must be finite")
-    if np.any(np.diff(TE, axis=1) < 0) or np.any(TE[:, 0] < T0):
-        raise GeoswimError("output times must be increasing and not before t0")
-    OUT = np.empty((B, m, N + 2))
-    STATUS = np.zeros(B, dtype=np.int64)
-    NFEV = np.zeros(B, dtype=np.int64)
-    _run_workers(
-        min(numba.get_num_threads(), B),
-        METHODS[method],
-        Q0,
-        T0,
-        TE,
-        PP,
-        N,
-        SEG,
-        NSEG,
-        float(rtol),
-        float(atol),
-        int(max_steps),
-        OUT,
-        STATUS,
-        NFEV,
-        np.zeros(1, dtype=np.int64),
-    )
-    return OUT, STATUS, NFEV
+    n = runs.q0.shape[1] - 2
+    res = _integrate(chains, runs, settings, n)  # pack_batch built the layout
+    return res.states, res.status, res.nfev
 
 
 def solve_ivp_reference(

@@ -1,8 +1,15 @@
 """Compiled, allocation-free right-hand side for uniform fields (numba, cached).
 
-Same equations as :mod:`.dynamics` (``A(theta) q' = Q_mag - dU/dq``), written as loops over
-preallocated work arrays.  Packed parameters ``P`` (see ``NondimChain.packed``):
-``ell, ct, cn, mt, mn, spring_ratio, rest`` (``N`` each) then ``cargo_end, zeta_t, zeta_r, a``.
+Same equations as :mod:`geoswim.magnetic.dynamics` (``A(theta) q' = Q_mag - dU/dq``, thesis
+Eq. 4.1-4.8), written as loops over preallocated work arrays.
+
+Packed parameters ``P`` (``NondimChain.packed``; ``n_params(N) = 7N + 4`` floats): seven
+blocks of ``N``, ``P[blk * N + i]`` for link or joint ``i`` with ``blk`` one of :data:`ELL`,
+:data:`CT`, :data:`CN`, :data:`MT`, :data:`MN`, :data:`SPRING`, :data:`REST`, then four
+cargo entries ``P[7N + c]`` with ``c`` one of :data:`CARGO_END` (0 none, 1 head, 2 tail),
+:data:`ZETA_T`, :data:`ZETA_R`, :data:`RADIUS`.  The integrators pass these rows inside their
+named tuples (:mod:`geoswim.magnetic._compiled.integrate`); the functions here are leaves of
+the calling convention: inputs, then work arrays, then the output array they fill.
 
 Field segments ``seg[k] = (t_start, ax, ay, bx, by, omega, phx, phy, phi0, w_rot)`` encode
 ``B(t) = R(phi0 + w_rot t) (a + b * sin(omega t + ph))`` componentwise (Eq. 4.9-4.10).
@@ -21,6 +28,16 @@ import math
 from numba import njit
 
 SEG_COLS = 10
+
+#: Blocks of ``N`` entries of the packed parameters, in order.
+ELL, CT, CN, MT, MN, SPRING, REST = range(7)
+#: Offsets of the cargo entries after the seven blocks.
+CARGO_END, ZETA_T, ZETA_R, RADIUS = range(4)
+
+
+def n_params(n_links: int) -> int:
+    """Length ``7N + 4`` of a packed parameter row for ``n_links`` links."""
+    return 7 * n_links + 4
 
 
 @njit(cache=True, _nrt=False)
@@ -81,7 +98,7 @@ def _cargo_col(a, end, last, q, W, P, N, rad):
         return rad * math.sin(q[2]), -rad * math.cos(q[2])
     if a < 2 + last:
         return W[a - 2, 0], W[a - 2, 1]
-    f = (P[N - 1] + rad) / P[N - 1]
+    f = (P[ELL * N + N - 1] + rad) / P[ELL * N + N - 1]
     return W[N - 1, 0] * f, W[N - 1, 1] * f
 
 
@@ -100,8 +117,8 @@ def rates_uniform(q, bx, by, P, N, A, Q, W, out):
             A[i, j] = 0.0
     for j in range(N):
         th = q[2 + j]
-        W[j, 0] = -P[j] * math.sin(th)
-        W[j, 1] = P[j] * math.cos(th)
+        W[j, 0] = -P[ELL * N + j] * math.sin(th)
+        W[j, 1] = P[ELL * N + j] * math.cos(th)
     K = W[N : N + 3]
     ja = W[N + 3]
     jb = W[N + 4]
@@ -109,9 +126,9 @@ def rates_uniform(q, bx, by, P, N, A, Q, W, out):
         th = q[2 + i]
         c = math.cos(th)
         s = math.sin(th)
-        ell = P[i]
-        ct = P[N + i]
-        cn = P[2 * N + i]
+        ell = P[ELL * N + i]
+        ct = P[CT * N + i]
+        cn = P[CN * N + i]
         K[0, 0] = ell * (ct * c * c + cn * s * s)
         K[1, 1] = ell * (ct * s * s + cn * c * c)
         K[0, 1] = ell * (ct - cn) * c * s
@@ -127,18 +144,18 @@ def rates_uniform(q, bx, by, P, N, A, Q, W, out):
             for b in range(i + 3):
                 _link_col(b, i, W, jb)
                 _add_jkj(A, ja, jb, K, a, b)
-        mx = P[3 * N + i] * c - P[4 * N + i] * s
-        my = P[3 * N + i] * s + P[4 * N + i] * c
+        mx = P[MT * N + i] * c - P[MN * N + i] * s
+        my = P[MT * N + i] * s + P[MN * N + i] * c
         Q[2 + i] += mx * by - my * bx
     for k in range(1, N):
-        tau = P[5 * N + k] * (q[2 + k] - q[1 + k] - P[6 * N + k])
+        tau = P[SPRING * N + k] * (q[2 + k] - q[1 + k] - P[REST * N + k])
         Q[2 + k] -= tau
         Q[1 + k] += tau
-    end = int(P[7 * N])
+    end = int(P[7 * N + CARGO_END])
     if end != 0:
-        zt = P[7 * N + 1]
-        zr = P[7 * N + 2]
-        rad = P[7 * N + 3]
+        zt = P[7 * N + ZETA_T]
+        zr = P[7 * N + ZETA_R]
+        rad = P[7 * N + RADIUS]
         # cargo-centre Jacobian columns (x, y): reuse ja/jb as 2-vectors
         last = 0 if end == 1 else N - 1
         for a in range(last + 3):
@@ -247,7 +264,7 @@ def rates_two_link(q, bx, by, P, out):
 def kernel_rates(q, bx, by, P, N, A, Q, W, out):
     """``out = q'``: :func:`rates_two_link` for two links without cargo, else
     :func:`rates_uniform` (same arguments)."""
-    if N == 2 and P[14] == 0.0:
+    if N == 2 and P[7 * 2 + CARGO_END] == 0.0:
         rates_two_link(q, bx, by, P, out)
     else:
         rates_uniform(q, bx, by, P, N, A, Q, W, out)
