@@ -36,14 +36,14 @@ import subprocess
 import sys
 import tempfile
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 import numpy as np
 
 from geoswim.core.errors import GeoswimError
 
-__all__ = ["CASES", "compile_cost", "compile_kernels", "run_all", "table"]
+__all__ = ["CASES", "KERNELS", "compile_cost", "compile_kernels", "run_all", "table"]
 
 
 def _best(fn: Callable[[], object], repeat: int) -> tuple[float, object]:
@@ -332,27 +332,54 @@ def sweep_memory(quick: bool) -> dict:
     }
 
 
-def compile_kernels() -> dict[str, float]:
-    """Compile the numba kernels into numba's cache (or load them from it): both compiled
-    magnetic methods (DP8, DP5; one compilation serves every number of links) and the
-    planar and spatial Magnus reconstruction. Run once after installing (``geoswim
-    compile``), so that no later first run compiles. Returns the seconds each took."""
+def _kernel_jobs() -> dict[str, Callable[[], object]]:
+    """One small run per compiled kernel, by name (see :func:`compile_kernels`)."""
     from geoswim.gaits import circle, get_gait
     from geoswim.kinematic.bodies import purcell, swimmer3d
     from geoswim.kinematic.compiled import reconstruct_batch
+    from geoswim.magnetic import MagneticChain
     from geoswim.magnetic.simulate import simulate_magnetic_batch
 
-    chain, field = _two_link(2.0, 8.0)
-    jobs: dict[str, Callable[[], object]] = {
-        "magnetic_dp8": lambda: simulate_magnetic_batch(chain, field, [0.0, 0.1], method="DP8"),
-        "magnetic_dp5": lambda: simulate_magnetic_batch(chain, field, [0.0, 0.1], method="DP5"),
+    two, field = _two_link(2.0, 8.0)
+    chain = MagneticChain(m_t=(1.0, 2.0, 0.5), kappa=0.01)
+    t = [0.0, 0.1]
+    return {
+        "magnetic_dp8": lambda: simulate_magnetic_batch(two, field, t, method="DP8"),
+        "magnetic_dp5": lambda: simulate_magnetic_batch(two, field, t, method="DP5"),
+        "magnetic_dp8_chain": lambda: simulate_magnetic_batch(chain, field, t, method="DP8"),
+        "magnetic_dp5_chain": lambda: simulate_magnetic_batch(chain, field, t, method="DP5"),
         "reconstruct_spatial": lambda: reconstruct_batch(swimmer3d(), get_gait("translation")),
         "reconstruct_planar": lambda: reconstruct_batch(purcell(), circle((0.0, 0.0), 0.5)),
     }
+
+
+#: The kernels :func:`compile_kernels` knows: the magnetic methods for two links without cargo
+#: (the closed form) and for any other chain (``_chain``), and the Magnus reconstruction.
+KERNELS = (
+    "magnetic_dp8",
+    "magnetic_dp5",
+    "magnetic_dp8_chain",
+    "magnetic_dp5_chain",
+    "reconstruct_spatial",
+    "reconstruct_planar",
+)
+
+
+def compile_kernels(names: Sequence[str] | None = None) -> dict[str, float]:
+    """Compile the numba kernels ``names`` (default all of :data:`KERNELS`) into numba's cache,
+    or load them from it.  Each compiled kernel is specialised on the kind of model (two links
+    without cargo, or any chain) and on the method, and a run compiles only the ones it uses;
+    one compilation serves every number of links.  Run once after installing (``geoswim
+    compile``), so that no later first run compiles.  Returns the seconds each took."""
+    wanted = list(KERNELS) if not names else list(names)
+    for name in wanted:
+        if name not in KERNELS:
+            raise GeoswimError(f"unknown kernel {name!r}; choose from {', '.join(KERNELS)}")
+    jobs = _kernel_jobs()
     out = {}
-    for name, job in jobs.items():
+    for name in wanted:
         t = time.perf_counter()
-        job()
+        jobs[name]()
         out[name] = time.perf_counter() - t
     return out
 

@@ -12,13 +12,20 @@ __all__ = ["register"]
 def register(app: typer.Typer, magnetic_app: typer.Typer) -> None:
     @app.command("compile")
     def compile_cmd(
+        kernel: list[str] | None = typer.Option(
+            None,
+            "--kernel",
+            help="compile only these (repeatable): magnetic_dp8, magnetic_dp5, "
+            "magnetic_dp8_chain, magnetic_dp5_chain, reconstruct_spatial, reconstruct_planar",
+        ),
         json_out: bool = typer.Option(False, "--json", help="print JSON"),
     ) -> None:
         """Compile the numba kernels into numba's cache once (after installing), so that no
-        first simulation waits for them."""
+        first simulation waits for them (magnetic_dp8 is the one a two-link `geoswim magnetic
+        simulate` needs)."""
         from geoswim.bench import compile_kernels
 
-        res = compile_kernels()
+        res = compile_kernels(kernel or None)
         if json_out:
             emit_json(res)
         else:

@@ -43,7 +43,7 @@ import math
 import threading
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
-from typing import Any, NamedTuple
+from typing import Any, NamedTuple, cast
 
 import numba
 import numpy as np
@@ -58,6 +58,7 @@ from geoswim.core.validate import tolerance
 from geoswim.magnetic import dynamics
 from geoswim.magnetic._compiled.kernel import (
     CARGO_END,
+    LEAF,
     SEG_COLS,
     field_at,
     kernel_rates,
@@ -189,14 +190,20 @@ class Work(NamedTuple):
     def allocate(cls, n_links: int) -> Work:
         """Scratch for chains of ``n_links`` links."""
         n = n_links + 2
-        vec = [np.empty(n) for _ in range(8)]
         return cls(
-            np.zeros((16, n)),
-            np.empty((7, n)),
-            *vec,
-            np.empty((n, n)),
-            np.empty(n),
-            np.empty((n_links + 5, 3)),
+            K=np.zeros((16, n)),
+            F=np.empty((7, n)),
+            y=np.empty(n),
+            ynew=np.empty(n),
+            ytmp=np.empty(n),
+            err=np.empty(n),
+            err3=np.empty(n),
+            sc=np.empty(n),
+            f=np.empty(n),
+            fnew=np.empty(n),
+            A=np.empty((n, n)),
+            Q=np.empty(n),
+            W=np.empty((n_links + 5, 3)),
         )
 
 
@@ -233,13 +240,15 @@ def _by_type(doc: str, impls: dict[type, Callable[..., Any]]) -> Callable[..., A
     def choose(*args: Any) -> Callable[..., Any] | None:
         ty = args[0]
         for cls, impl in impls.items():
-            if isinstance(ty, types.BaseNamedTuple) and ty.instance_class is cls:
+            if isinstance(ty, types.BaseNamedTuple) and getattr(ty, "instance_class", None) is cls:
                 return impl
         return None
 
     generic.__doc__ = doc
     generic.__signature__ = choose.__signature__ = sig  # type: ignore[attr-defined]
-    overload(generic, jit_options={"_nrt": False})(choose)
+    overload(generic, jit_options=cast(Any, {"_nrt": False}))(
+        choose
+    )  # compiled into each (cached) caller
     return generic
 
 
@@ -262,7 +271,7 @@ _rates = _by_type(
 )
 
 
-@njit(cache=True, _nrt=False)
+@njit(**LEAF)
 def _rms(v, n):
     acc = 0.0
     for i in range(n):
@@ -270,7 +279,7 @@ def _rms(v, n):
     return math.sqrt(acc / n)
 
 
-@njit(cache=True, _nrt=False)
+@njit(**LEAF)
 def _stages(tab_a, tab_c, s0, s1, t, hh, y, chains, p, seg, k, work):
     """Runge-Kutta stages ``s0 <= s < s1``: ``K[s] = f(t + c_s h, y + h sum_r a_sr K[r])``."""
     K = work.K
@@ -285,7 +294,7 @@ def _stages(tab_a, tab_c, s0, s1, t, hh, y, chains, p, seg, k, work):
         _rates(chains, p, t + tab_c[s] * hh, ytmp, seg, k, work, K[s])
 
 
-@njit(cache=True, _nrt=False)
+@njit(**LEAF)
 def _combine(tab_b, ns, y, K, hh, out):
     """``out = y + h sum_{r < ns} b_r K[r]``."""
     for i in range(y.size):
@@ -421,7 +430,7 @@ _dense = _by_type(
 # -- the driver, shared by both methods and every model --------------------------------------
 
 
-@njit(cache=True, _nrt=False)
+@njit(**LEAF)
 def _integrate_one(chains, settings, runs, b, out, work):
     """Integrate trajectory ``b``; fill ``out.states[b, j] = y(t_eval[b, j])``.  Returns
     ``(status, nfev)``: status 0 success, 1 ``max_steps`` exceeded, 2 step size underflow or
@@ -543,7 +552,7 @@ def _fetch_add(typingctx, counter):
     return types.int64(counter), codegen
 
 
-@njit(cache=True, nogil=True, _nrt=False)
+@njit(nogil=True, **LEAF)
 def _worker(chains, settings, runs, out, work, counter):
     """One worker of a batch: integrate the next trajectory from the shared atomic counter
     ``counter[0]`` until none is left.  Several workers run at once in threads (the GIL is

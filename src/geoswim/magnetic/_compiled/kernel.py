@@ -24,10 +24,15 @@ cost about as much as the two-link right-hand side itself (numba issue #2350).
 from __future__ import annotations
 
 import math
+from typing import Any
 
 from numba import njit
 
 SEG_COLS = 10
+
+#: numba options of the per-step kernels: cached on disk, and no array reference counting at
+#: their calls (``_nrt=False``; they allocate nothing).
+LEAF: dict[str, Any] = {"cache": True, "_nrt": False}
 
 #: Blocks of ``N`` entries of the packed parameters, in order.
 ELL, CT, CN, MT, MN, SPRING, REST = range(7)
@@ -40,7 +45,7 @@ def n_params(n_links: int) -> int:
     return 7 * n_links + 4
 
 
-@njit(cache=True, _nrt=False)
+@njit(**LEAF)
 def field_at(t, seg, k):
     """``(Bx, By)`` of segment ``k`` at time ``t``."""
     ux = seg[k, 1]
@@ -70,7 +75,7 @@ def _add_jkj(A, ja, jb, K, wa, wb):
     A[wa, wb] += acc
 
 
-@njit(cache=True, _nrt=False)
+@njit(**LEAF)
 def _link_col(a, i, W, out):
     """Column ``a`` of link ``i``'s Jacobian (start-point velocity, spin) in ``out`` (3,):
     ``x`` and ``y`` move it rigidly, angles ``theta_j`` (j < i) swing it by ``l_j n_j``
@@ -85,7 +90,7 @@ def _link_col(a, i, W, out):
         out[0], out[1], out[2] = 0.0, 0.0, 1.0
 
 
-@njit(cache=True, _nrt=False)
+@njit(**LEAF)
 def _cargo_col(a, end, last, q, W, P, N, rad):
     """Column ``a`` of the cargo centre's velocity Jacobian ``(x, y)``: at the head
     (``end == 1``) it sits ``rad`` behind link 1's free end, at the tail ``rad`` beyond
@@ -188,7 +193,7 @@ def rates_uniform(q, bx, by, P, N, A, Q, W, out):
         out[i] = v / A[i, i]
 
 
-@njit(cache=True, _nrt=False)
+@njit(**LEAF)
 def rates_two_link(q, bx, by, P, out):
     """``out = q'`` for a two-link chain without cargo, in closed form.
 
@@ -260,7 +265,7 @@ def rates_two_link(q, bx, by, P, out):
     out[3] = w2
 
 
-@njit(cache=True, _nrt=False)
+@njit(**LEAF)
 def kernel_rates(q, bx, by, P, N, A, Q, W, out):
     """``out = q'``: :func:`rates_two_link` for two links without cargo, else
     :func:`rates_uniform` (same arguments)."""
