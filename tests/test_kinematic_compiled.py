@@ -142,3 +142,43 @@ def test_whole_cycles_compose_as_powers_of_one_cycle():
     one = reconstruct_batch(chain, gait, cycles=1, steps_per_cycle=64, t0=0.3).g_final[0]
     six = reconstruct_batch(chain, gait, cycles=6, steps_per_cycle=64, t0=0.3).g_final[0]
     np.testing.assert_allclose(six, np.linalg.matrix_power(one, 6), atol=1e-11)
+
+
+def test_packed_route_equals_object_route_bitwise():
+    """``reconstruct_fourier`` on tuples packed by hand gives bitwise what
+    ``reconstruct_batch`` packs from the chain and gait objects (one layout, one kernel)."""
+    chain, gait = CHAINS["purcell"], gaits.circle([0.2, -0.1], 0.4, period=1.3)
+    ref = compiled.reconstruct_batch(chain, gait, cycles=2, steps_per_cycle=24, save="all")
+    ca = compiled.ChainArrays.pack(chain)
+    gaits_, plan = compiled.pack_fourier(
+        ca, [0], gait.offset[None], gait.cos[None], gait.sin[None], [gait.period],
+        cycles=2, steps_per_cycle=24, save="all",
+    )  # fmt: skip
+    assert plan.n_steps == 48
+    assert plan.per == 24
+    res = compiled.reconstruct_fourier(
+        ca, gaits_.chain_index, gaits_.offset, gaits_.cos, gaits_.sin, gaits_.period,
+        cycles=2, steps_per_cycle=24, save="all",
+    )  # fmt: skip
+    np.testing.assert_array_equal(res.g, ref.g)
+    np.testing.assert_array_equal(res.odometry, ref.odometry)
+
+
+def test_wrong_chain_layout_is_refused():
+    ca = compiled.ChainArrays.pack(CHAINS["purcell"])
+    alpha = np.zeros((1, 2))
+    bad = {
+        "lengths": ca._replace(lengths=ca.lengths.astype(np.float32)),
+        "res": ca._replace(res=np.asfortranarray(ca.res.transpose(0, 1, 3, 2))),
+        "eta": ca._replace(eta=ca.eta[:, :1]),
+        "reference": ca._replace(reference=7),
+    }
+    for name, packed in bad.items():
+        with pytest.raises(GeoswimError, match=f"packed chains: {name}"):
+            compiled.local_connection(packed, alpha)
+        with pytest.raises(GeoswimError, match=f"packed chains: {name}"):
+            compiled.reconstruct_fourier(
+                packed, [0], alpha, np.zeros((1, 2, 1)), np.ones((1, 2, 1)), [1.0]
+            )
+    with pytest.raises(GeoswimError, match=r"ChainArrays\.pack"):
+        compiled.local_connection(tuple(ca), alpha)

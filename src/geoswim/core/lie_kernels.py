@@ -7,8 +7,9 @@ fixed-size arrays: the same formulas, written out so that a call allocates nothi
   with ``a = sin t/t``, ``b = (1-cos t)/t^2``, ``c = (t - sin t)/t^3`` and their Taylor series
   for ``t < 1e-4`` (:meth:`geoswim.core.lie.SE3.exp`).
 
-Both write into a caller-provided output array.  Importing this module imports numba; every
-function is cached on disk (``cache=True``).
+Both are leaves of the kernels' calling convention (see "Compiled kernels" in the architecture
+notes): inputs first, then the caller-provided output array they fill; they allocate nothing.
+Importing this module imports numba; every function is cached on disk (``cache=True``).
 """
 
 from __future__ import annotations

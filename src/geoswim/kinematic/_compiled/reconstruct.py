@@ -29,6 +29,14 @@ over small fixed-size arrays so that one step allocates nothing:
 
 Trajectories of a batch run in parallel over cores (``numba.prange``); every compiled function
 is cached on disk (``cache=True``), so the compile cost is paid once per machine.
+
+Calling convention (that of every compiled kernel of the package; see "Compiled kernels" in
+the architecture notes): the kernels take named tuples built and checked on the Python side,
+:class:`ChainArrays` (the model, by :meth:`ChainArrays.pack`), :class:`FourierGaits` and
+:class:`MagnusPlan` (the inputs and step settings, by :func:`pack_fourier`) and
+:class:`Poses` (the outputs); every array float64 (indices int64), C-contiguous and writable,
+so each kernel compiles once per planarity of use.  A wrong layout raises a one-line
+:class:`~geoswim.core.errors.GeoswimError` before numba sees it.
 """
 
 from __future__ import annotations
@@ -36,6 +44,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit, prange
@@ -50,19 +59,23 @@ from geoswim.kinematic.bodies import LinkChain
 __all__ = [
     "BatchReconstruction",
     "ChainArrays",
+    "FourierGaits",
+    "MagnusPlan",
+    "Poses",
     "local_connection",
+    "pack_fourier",
     "reconstruct_batch",
     "reconstruct_fourier",
 ]
 
 Array = NDArray[np.float64]
+IntArray = NDArray[np.int64]
 
 _SQ3 = math.sqrt(3.0)
 _PLANAR = np.array([0, 1, 5], dtype=np.int64)
 
 
-@dataclass(frozen=True)
-class ChainArrays:
+class ChainArrays(NamedTuple):
     """Chains packed for the kernels; every array has a leading batch axis ``C``.
 
     ``lengths (C, n_links)``, ``link_axis (C, 3)``, ``axes (C, n_joints, 3)``,
@@ -92,6 +105,8 @@ class ChainArrays:
                     "all chains of a batch need the same number of links, "
                     "reference link and planarity"
                 )
+        ref = c0.reference
+        assert ref is not None  # LinkChain sets its default reference link on construction
         return cls(
             lengths=np.array([c.lengths for c in chains], dtype=float),
             link_axis=np.array([c.link_axis for c in chains], dtype=float),
@@ -99,19 +114,54 @@ class ChainArrays:
             offsets=np.array([c.offsets for c in chains], dtype=float),
             res=np.ascontiguousarray(np.stack([c.resistances for c in chains])),
             eta=np.ascontiguousarray(np.stack([c.joint_twists() for c in chains])),
-            reference=int(c0.reference),
+            reference=int(ref),
             planar=bool(c0.planar),
         )
 
     @property
     def size(self) -> int:
         """Number of chains in the batch."""
-        return self.lengths.shape[0]
+        return int(self.lengths.shape[0])
 
     @property
     def group_dim(self) -> int:
         """3 for planar chains (SE(2)), 6 for spatial ones (SE(3))."""
         return 3 if self.planar else 6
+
+
+class FourierGaits(NamedTuple):
+    """Trajectory ``b`` runs chain ``chain_index[b]`` on the Fourier gait ``offset[b] (n,)``,
+    ``cos[b], sin[b] (n, K)``, ``period[b]`` (:class:`~geoswim.gaits.FourierGait`)."""
+
+    chain_index: IntArray
+    offset: Array
+    cos: Array
+    sin: Array
+    period: Array
+
+
+class MagnusPlan(NamedTuple):
+    """The steps: trajectory ``b`` takes ``n_steps`` steps of ``h[b]`` from ``t0[b]`` and the
+    pose ``g0 (4, 4)``; ``per > 0``: ``per`` steps span a period exactly (their step maps are
+    reused); ``save_all``: keep every pose, not only the last."""
+
+    t0: Array
+    h: Array
+    n_steps: int
+    per: int
+    g0: Array
+    save_all: bool
+
+
+class Poses(NamedTuple):
+    """Filled by the kernel: ``g (B, n_steps + 1, 4, 4)`` and ``odometry (B, n_steps + 1, 6)``
+    (one row each unless ``save_all``), the last pose ``g_final (B, 4, 4)`` and
+    ``odometry_final (B, 6)``."""
+
+    g: Array
+    odometry: Array
+    g_final: Array
+    odometry_final: Array
 
 
 # -- small dense kernels ---------------------------------------------------------------------
@@ -165,9 +215,17 @@ def _solve(M, B, d, m, X):
 
 
 @njit(cache=True)
-def _connection(alpha, L, e, axes, offs, res, eta, ref, planar, A, W):
-    """``A(alpha)`` of one chain into ``A (d, n_joints)``; ``W`` is scratch of
+def _connection(chains, c, alpha, A, W):
+    """``A(alpha)`` of chain ``c`` into ``A (d, n_joints)``; ``W`` is scratch of
     ``_work_size(n_links)`` floats."""
+    L = chains.lengths[c]
+    e = chains.link_axis[c]
+    axes = chains.axes[c]
+    offs = chains.offsets[c]
+    res = chains.res[c]
+    eta = chains.eta[c]
+    ref = chains.reference
+    planar = chains.planar
     nl = L.size
     nj = nl - 1
     o = 0
@@ -309,17 +367,17 @@ def _work_size(n_links: int) -> int:
 
 
 @njit(cache=True, parallel=True)
-def _connection_many(alpha, ci, L, e, axes, offs, res, eta, ref, planar, wsize, out):
+def _connection_many(chains, alpha, ci, wsize, out):
+    """``out[b] = A(alpha[b])`` of chain ``ci[b]``, in parallel."""
     for b in prange(alpha.shape[0]):
-        c = ci[b]
         W = np.empty(wsize)
-        _connection(alpha[b], L[c], e[c], axes[c], offs[c], res[c], eta[c], ref, planar, out[b], W)
+        _connection(chains, ci[b], alpha[b], out[b], W)
 
 
 def local_connection(chain: LinkChain | ChainArrays, alpha: ArrayLike) -> Array:
     """``A(alpha)`` compiled; same shape and meaning as :func:`geoswim.kinematic.connection.
     local_connection`: ``(..., group_dim, n_joints)`` with ``xi = -A alpha_dot``."""
-    ca = chain if isinstance(chain, ChainArrays) else ChainArrays.pack(chain)
+    ca = ChainArrays.pack(chain) if isinstance(chain, LinkChain) else _checked(chain)
     a = np.asarray(alpha, dtype=float)
     nj = ca.offsets.shape[1]
     if a.shape[-1:] != (nj,):
@@ -328,20 +386,7 @@ def local_connection(chain: LinkChain | ChainArrays, alpha: ArrayLike) -> Array:
     d = ca.group_dim
     out = np.empty((flat.shape[0], d, nj))
     ci = np.zeros(flat.shape[0], dtype=np.int64)
-    _connection_many(
-        flat,
-        ci,
-        ca.lengths,
-        ca.link_axis,
-        ca.axes,
-        ca.offsets,
-        ca.res,
-        ca.eta,
-        ca.reference,
-        ca.planar,
-        _work_size(ca.lengths.shape[1]),
-        out,
-    )
+    _connection_many(ca, flat, ci, _work_size(ca.lengths.shape[1]), out)
     return out.reshape(*a.shape[:-1], d, nj)
 
 
@@ -366,10 +411,12 @@ def _gait_eval(t, off, gc, gs, period, al, ad):
 
 
 @njit(cache=True)
-def _body_twist(t, off, gc, gs, period, L, e, axes, offs, res, eta, ref, planar, A, W, al, ad, xi):
-    """``xi(t) = -A(alpha(t)) alpha_dot(t)`` as a 6-twist (planar: ``(vx, vy, 0, 0, 0, w)``)."""
-    _gait_eval(t, off, gc, gs, period, al, ad)
-    _connection(al, L, e, axes, offs, res, eta, ref, planar, A, W)
+def _body_twist(t, chains, gaits, b, A, W, al, ad, xi):
+    """``xi(t) = -A(alpha(t)) alpha_dot(t)`` of trajectory ``b`` as a 6-twist (planar:
+    ``(vx, vy, 0, 0, 0, w)``)."""
+    _gait_eval(t, gaits.offset[b], gaits.cos[b], gaits.sin[b], gaits.period[b], al, ad)
+    _connection(chains, gaits.chain_index[b], al, A, W)
+    planar = chains.planar
     nj = al.size
     for a in range(6):
         xi[a] = 0.0
@@ -404,36 +451,23 @@ def _compose_step(g, E, gn, odo, dodo):
 
 
 @njit(cache=True)
-def _magnus_one(
-    off,
-    gc,
-    gs,
-    period,
-    t0,
-    h,
-    n,
-    per,
-    L,
-    e,
-    axes,
-    offs,
-    res,
-    eta,
-    ref,
-    planar,
-    g0,
-    save_all,
-    G_all,
-    O_all,
-    G_fin,
-    O_fin,
-):
-    """One trajectory: ``n`` Magnus-4 steps of size ``h`` from ``t0`` and pose ``g0 (4, 4)``.
+def _magnus_one(chains, gaits, plan, b, out):
+    """Trajectory ``b``: ``plan.n_steps`` Magnus-4 steps of size ``plan.h[b]`` from
+    ``plan.t0[b]`` and the pose ``plan.g0 (4, 4)``.
 
-    ``per > 0`` says that ``per`` steps span the gait's period exactly: ``xi(t)`` is then
+    ``plan.per > 0`` says that ``per`` steps span the gait's period exactly: ``xi(t)`` is then
     periodic in the step index, and the step maps of the first period serve every later one
     (the connection, the expensive part, is evaluated for one period only)."""
-    nj = off.size
+    t0 = plan.t0[b]
+    h = plan.h[b]
+    n = plan.n_steps
+    per = plan.per
+    save_all = plan.save_all
+    G_all = out.g[b]
+    O_all = out.odometry[b]
+    L = chains.lengths[gaits.chain_index[b]]
+    planar = chains.planar
+    nj = gaits.offset.shape[1]
     d = 3 if planar else 6
     W = np.empty(L.size * 48 + 9 + 3 + 4 * 36 + 6 * nj + 6 + 9)
     A = np.empty((d, nj))
@@ -444,7 +478,7 @@ def _magnus_one(
     om = np.empty(6)
     E = np.empty((4, 4))
     dodo = np.empty(6)
-    g = g0.copy()
+    g = plan.g0.copy()
     gn = np.empty((4, 4))
     odo = np.zeros(6)
     c1 = 0.5 - _SQ3 / 6.0
@@ -465,46 +499,8 @@ def _magnus_one(
                     O_all[s + 1, a] = odo[a]
             continue
         t = t0 + h * s
-        _body_twist(
-            t + c1 * h,
-            off,
-            gc,
-            gs,
-            period,
-            L,
-            e,
-            axes,
-            offs,
-            res,
-            eta,
-            ref,
-            planar,
-            A,
-            W,
-            al,
-            ad,
-            x1,
-        )
-        _body_twist(
-            t + c2 * h,
-            off,
-            gc,
-            gs,
-            period,
-            L,
-            e,
-            axes,
-            offs,
-            res,
-            eta,
-            ref,
-            planar,
-            A,
-            W,
-            al,
-            ad,
-            x2,
-        )
+        _body_twist(t + c1 * h, chains, gaits, b, A, W, al, ad, x1)
+        _body_twist(t + c2 * h, chains, gaits, b, A, W, al, ad, x2)
         # ad_{x1} x2 = (w1 x v2 + v1 x w2, w1 x w2)
         k = _SQ3 / 12.0 * h * h
         om[0] = h / 2 * (x1[0] + x2[0]) + k * (
@@ -530,62 +526,15 @@ def _magnus_one(
             G_all[s + 1] = g
             for a in range(6):
                 O_all[s + 1, a] = odo[a]
-    G_fin[:, :] = g
-    O_fin[:] = odo
+    out.g_final[b, :, :] = g
+    out.odometry_final[b, :] = odo
 
 
 @njit(cache=True, parallel=True)
-def _magnus_batch(
-    ci,
-    OFF,
-    GC,
-    GS,
-    PER,
-    T0,
-    H,
-    n,
-    per,
-    L,
-    e,
-    axes,
-    offs,
-    res,
-    eta,
-    ref,
-    planar,
-    g0,
-    save_all,
-    G_all,
-    O_all,
-    G_fin,
-    O_fin,
-):
-    for b in prange(OFF.shape[0]):
-        c = ci[b]
-        _magnus_one(
-            OFF[b],
-            GC[b],
-            GS[b],
-            PER[b],
-            T0[b],
-            H[b],
-            n,
-            per,
-            L[c],
-            e[c],
-            axes[c],
-            offs[c],
-            res[c],
-            eta[c],
-            ref,
-            planar,
-            g0,
-            save_all,
-            G_all[b],
-            O_all[b],
-            G_fin[b],
-            O_fin[b],
-        )
+def _magnus_batch(chains, gaits, plan, out):
+    """Every trajectory of the batch, in parallel (:func:`_magnus_one`)."""
+    for b in prange(gaits.offset.shape[0]):
+        _magnus_one(chains, gaits, plan, b, out)
 
 
 @dataclass(frozen=True)
@@ -647,24 +596,25 @@ def reconstruct_batch(
     B = max(len(chain_list), len(gait_list))
     if len(chain_list) not in (1, B) or len(gait_list) not in (1, B):
         raise GeoswimError("give one chain/gait or one per trajectory (equal lengths)")
-    if not all(isinstance(gt, FourierGait) for gt in gait_list):
+    fourier = [gt for gt in gait_list if isinstance(gt, FourierGait)]
+    if len(fourier) < len(gait_list):
         return _numpy_batch(chain_list, gait_list, B, cycles, steps_per_cycle, t0, g0, save)
     ca = ChainArrays.pack(chain_list)
     nj = ca.offsets.shape[1]
-    for gt in gait_list:
+    for gt in fourier:
         if gt.n != nj:
             raise GeoswimError(
                 f"gait {gt.name!r} has {gt.n} shape variables but the chain has {nj} joints"
             )
-    K = max(gt.order for gt in gait_list)
-    G = len(gait_list)
-    off = np.array([gt.offset for gt in gait_list])
+    K = max(gt.order for gt in fourier)
+    G = len(fourier)
+    off = np.array([gt.offset for gt in fourier])
     cos = np.zeros((G, nj, K))
     sin = np.zeros((G, nj, K))
-    for i, gt in enumerate(gait_list):
+    for i, gt in enumerate(fourier):
         cos[i, :, : gt.order] = gt.cos
         sin[i, :, : gt.order] = gt.sin
-    per = np.array([gt.period for gt in gait_list])
+    per = np.array([gt.period for gt in fourier])
     if G == 1 and B > 1:
         off, cos, sin, per = (np.repeat(x, B, axis=0) for x in (off, cos, sin, per))
     ci = np.zeros(B, dtype=np.int64) if ca.size == 1 else np.arange(B, dtype=np.int64)
@@ -722,7 +672,42 @@ def _numpy_batch(
     )
 
 
-def reconstruct_fourier(
+def _checked(chains: object) -> ChainArrays:
+    """``chains`` if it has the layout :meth:`ChainArrays.pack` builds, else a one-line
+    :class:`~geoswim.core.errors.GeoswimError` (before numba sees it)."""
+    if not isinstance(chains, ChainArrays):
+        raise GeoswimError("chains must be packed by ChainArrays.pack")
+    C = chains.lengths.shape[0] if getattr(chains.lengths, "ndim", 0) == 2 else -1
+    nl = chains.lengths.shape[1] if C >= 0 else -1
+    shapes = {
+        "lengths": (C, nl),
+        "link_axis": (C, 3),
+        "axes": (C, nl - 1, 3),
+        "offsets": (C, nl - 1),
+        "res": (C, nl, 6, 6),
+        "eta": (C, nl - 1, 6),
+    }
+    for name, shape in shapes.items():
+        a = getattr(chains, name)
+        if not (
+            isinstance(a, np.ndarray)
+            and a.dtype == np.float64
+            and a.shape == shape
+            and a.flags.c_contiguous
+            and a.flags.writeable
+        ):
+            raise GeoswimError(
+                f"packed chains: {name} must be a C-contiguous writable float64 array of shape "
+                f"{shape} (build them with ChainArrays.pack)"
+            )
+    if not (isinstance(chains.reference, int) and 0 <= chains.reference < nl):
+        raise GeoswimError(f"packed chains: reference must be a link index in 0..{nl - 1}")
+    if not isinstance(chains.planar, bool):
+        raise GeoswimError("packed chains: planar must be a bool")
+    return chains
+
+
+def pack_fourier(
     chains: ChainArrays,
     chain_index: ArrayLike,
     offset: ArrayLike,
@@ -735,17 +720,15 @@ def reconstruct_fourier(
     t0: float = 0.0,
     g0: ArrayLike | None = None,
     save: str = "final",
-) -> BatchReconstruction:
-    """Array-level :func:`reconstruct_batch`: trajectory ``b`` runs chain
-    ``chain_index[b]`` of the packed ``chains`` on the Fourier gait ``offset[b] (n,)``,
-    ``cos[b], sin[b] (n, K)``, ``period[b]`` (see :class:`~geoswim.gaits.FourierGait`).
-    For sweeps, which build millions of gaits without making objects."""
+) -> tuple[FourierGaits, MagnusPlan]:
+    """The arguments of :func:`reconstruct_fourier` as the kernel's named tuples ``(gaits,
+    plan)``, converted and checked against the packed ``chains``."""
     if save not in ("final", "all"):
         raise GeoswimError(f"save must be 'final' or 'all', got {save!r}")
     positive("cycles", cycles)
     if steps_per_cycle < 4:
         raise GeoswimError(f"steps_per_cycle must be at least 4, got {steps_per_cycle}")
-    ca = chains
+    ca = _checked(chains)
     nj = ca.offsets.shape[1]
     OFF = np.ascontiguousarray(offset, dtype=float)
     B = OFF.shape[0]
@@ -772,45 +755,57 @@ def reconstruct_fourier(
             g_init[:2, :2] = g[:2, :2]
             g_init[:2, 3] = g[:2, 2]
         else:
-            g_init = g.copy()
-    save_all = save == "all"
-    G_all = np.empty((B, n + 1, 4, 4) if save_all else (B, 1, 4, 4))
-    O_all = np.empty((B, n + 1, 6) if save_all else (B, 1, 6))
-    G_fin = np.empty((B, 4, 4))
-    O_fin = np.empty((B, 6))
+            g_init = np.array(g, order="C")
     per = steps_per_cycle if abs(cycles * steps_per_cycle - n) < 1e-9 else 0
-    _magnus_batch(
-        ci,
-        OFF,
-        GC,
-        GS,
-        PER,
-        T0,
-        H,
-        n,
-        per,
-        ca.lengths,
-        ca.link_axis,
-        ca.axes,
-        ca.offsets,
-        ca.res,
-        ca.eta,
-        ca.reference,
-        ca.planar,
-        g_init,
-        save_all,
-        G_all,
-        O_all,
-        G_fin,
-        O_fin,
+    arrays = [np.array(x, order="C") if not x.flags.writeable else x for x in (OFF, GC, GS, PER)]
+    gaits = FourierGaits(ci if ci.flags.writeable else ci.copy(), *arrays)
+    return gaits, MagnusPlan(T0, H, int(n), int(per), g_init, save == "all")
+
+
+def reconstruct_fourier(
+    chains: ChainArrays,
+    chain_index: ArrayLike,
+    offset: ArrayLike,
+    cos: ArrayLike,
+    sin: ArrayLike,
+    period: ArrayLike,
+    *,
+    cycles: float = 1.0,
+    steps_per_cycle: int = 100,
+    t0: float = 0.0,
+    g0: ArrayLike | None = None,
+    save: str = "final",
+) -> BatchReconstruction:
+    """Array-level :func:`reconstruct_batch`: trajectory ``b`` runs chain
+    ``chain_index[b]`` of the packed ``chains`` on the Fourier gait ``offset[b] (n,)``,
+    ``cos[b], sin[b] (n, K)``, ``period[b]`` (see :class:`~geoswim.gaits.FourierGait`).
+    For sweeps, which build millions of gaits without making objects."""
+    gaits, plan = pack_fourier(
+        chains,
+        chain_index,
+        offset,
+        cos,
+        sin,
+        period,
+        cycles=cycles,
+        steps_per_cycle=steps_per_cycle,
+        t0=t0,
+        g0=g0,
+        save=save,
     )
-    rows = _PLANAR if ca.planar else np.arange(6)
-    t = T0[:, None] + H[:, None] * np.arange(n + 1)
+    B, n, planar = gaits.offset.shape[0], plan.n_steps, chains.planar
+    kept = n + 1 if plan.save_all else 1
+    out = Poses(
+        np.empty((B, kept, 4, 4)), np.empty((B, kept, 6)), np.empty((B, 4, 4)), np.empty((B, 6))
+    )
+    _magnus_batch(chains, gaits, plan, out)
+    rows = _PLANAR if planar else np.arange(6)
+    t = plan.t0[:, None] + plan.h[:, None] * np.arange(n + 1)
     return BatchReconstruction(
         t=t,
-        g_final=_to_group(G_fin, ca.planar),
-        odometry_final=O_fin[:, rows],
-        g=_to_group(G_all, ca.planar) if save_all else None,
-        odometry=O_all[..., rows] if save_all else None,
-        planar=ca.planar,
+        g_final=_to_group(out.g_final, planar),
+        odometry_final=out.odometry_final[:, rows],
+        g=_to_group(out.g, planar) if plan.save_all else None,
+        odometry=out.odometry[..., rows] if plan.save_all else None,
+        planar=planar,
     )
