@@ -215,17 +215,9 @@ def _solve(M, B, d, m, X):
 
 
 @njit(cache=True)
-def _connection(chains, c, alpha, A, W):
-    """``A(alpha)`` of chain ``c`` into ``A (d, n_joints)``; ``W`` is scratch of
+def _connection(alpha, L, e, axes, offs, res, eta, ref, planar, A, W):
+    """``A(alpha)`` of one chain into ``A (d, n_joints)``; ``W`` is scratch of
     ``_work_size(n_links)`` floats."""
-    L = chains.lengths[c]
-    e = chains.link_axis[c]
-    axes = chains.axes[c]
-    offs = chains.offsets[c]
-    res = chains.res[c]
-    eta = chains.eta[c]
-    ref = chains.reference
-    planar = chains.planar
     nl = L.size
     nj = nl - 1
     o = 0
@@ -368,10 +360,21 @@ def _work_size(n_links: int) -> int:
 
 @njit(cache=True, parallel=True)
 def _connection_many(chains, alpha, ci, wsize, out):
-    """``out[b] = A(alpha[b])`` of chain ``ci[b]``, in parallel."""
+    """``out[b] = A(alpha[b])`` of chain ``ci[b]``, in parallel (the tuple's fields are
+    unpacked here, once, for the helpers)."""
+    L, e, axes, offs, res, eta = (
+        chains.lengths,
+        chains.link_axis,
+        chains.axes,
+        chains.offsets,
+        chains.res,
+        chains.eta,
+    )
+    ref, planar = chains.reference, chains.planar
     for b in prange(alpha.shape[0]):
+        c = ci[b]
         W = np.empty(wsize)
-        _connection(chains, ci[b], alpha[b], out[b], W)
+        _connection(alpha[b], L[c], e[c], axes[c], offs[c], res[c], eta[c], ref, planar, out[b], W)
 
 
 def local_connection(chain: LinkChain | ChainArrays, alpha: ArrayLike) -> Array:
@@ -411,12 +414,10 @@ def _gait_eval(t, off, gc, gs, period, al, ad):
 
 
 @njit(cache=True)
-def _body_twist(t, chains, gaits, b, A, W, al, ad, xi):
-    """``xi(t) = -A(alpha(t)) alpha_dot(t)`` of trajectory ``b`` as a 6-twist (planar:
-    ``(vx, vy, 0, 0, 0, w)``)."""
-    _gait_eval(t, gaits.offset[b], gaits.cos[b], gaits.sin[b], gaits.period[b], al, ad)
-    _connection(chains, gaits.chain_index[b], al, A, W)
-    planar = chains.planar
+def _body_twist(t, off, gc, gs, period, L, e, axes, offs, res, eta, ref, planar, A, W, al, ad, xi):
+    """``xi(t) = -A(alpha(t)) alpha_dot(t)`` as a 6-twist (planar: ``(vx, vy, 0, 0, 0, w)``)."""
+    _gait_eval(t, off, gc, gs, period, al, ad)
+    _connection(al, L, e, axes, offs, res, eta, ref, planar, A, W)
     nj = al.size
     for a in range(6):
         xi[a] = 0.0
@@ -451,23 +452,36 @@ def _compose_step(g, E, gn, odo, dodo):
 
 
 @njit(cache=True)
-def _magnus_one(chains, gaits, plan, b, out):
-    """Trajectory ``b``: ``plan.n_steps`` Magnus-4 steps of size ``plan.h[b]`` from
-    ``plan.t0[b]`` and the pose ``plan.g0 (4, 4)``.
+def _magnus_one(
+    off,
+    gc,
+    gs,
+    period,
+    t0,
+    h,
+    n,
+    per,
+    L,
+    e,
+    axes,
+    offs,
+    res,
+    eta,
+    ref,
+    planar,
+    g0,
+    save_all,
+    G_all,
+    O_all,
+    G_fin,
+    O_fin,
+):
+    """One trajectory: ``n`` Magnus-4 steps of size ``h`` from ``t0`` and pose ``g0 (4, 4)``.
 
-    ``plan.per > 0`` says that ``per`` steps span the gait's period exactly: ``xi(t)`` is then
+    ``per > 0`` says that ``per`` steps span the gait's period exactly: ``xi(t)`` is then
     periodic in the step index, and the step maps of the first period serve every later one
     (the connection, the expensive part, is evaluated for one period only)."""
-    t0 = plan.t0[b]
-    h = plan.h[b]
-    n = plan.n_steps
-    per = plan.per
-    save_all = plan.save_all
-    G_all = out.g[b]
-    O_all = out.odometry[b]
-    L = chains.lengths[gaits.chain_index[b]]
-    planar = chains.planar
-    nj = gaits.offset.shape[1]
+    nj = off.size
     d = 3 if planar else 6
     W = np.empty(L.size * 48 + 9 + 3 + 4 * 36 + 6 * nj + 6 + 9)
     A = np.empty((d, nj))
@@ -478,7 +492,7 @@ def _magnus_one(chains, gaits, plan, b, out):
     om = np.empty(6)
     E = np.empty((4, 4))
     dodo = np.empty(6)
-    g = plan.g0.copy()
+    g = g0.copy()
     gn = np.empty((4, 4))
     odo = np.zeros(6)
     c1 = 0.5 - _SQ3 / 6.0
@@ -499,8 +513,46 @@ def _magnus_one(chains, gaits, plan, b, out):
                     O_all[s + 1, a] = odo[a]
             continue
         t = t0 + h * s
-        _body_twist(t + c1 * h, chains, gaits, b, A, W, al, ad, x1)
-        _body_twist(t + c2 * h, chains, gaits, b, A, W, al, ad, x2)
+        _body_twist(
+            t + c1 * h,
+            off,
+            gc,
+            gs,
+            period,
+            L,
+            e,
+            axes,
+            offs,
+            res,
+            eta,
+            ref,
+            planar,
+            A,
+            W,
+            al,
+            ad,
+            x1,
+        )
+        _body_twist(
+            t + c2 * h,
+            off,
+            gc,
+            gs,
+            period,
+            L,
+            e,
+            axes,
+            offs,
+            res,
+            eta,
+            ref,
+            planar,
+            A,
+            W,
+            al,
+            ad,
+            x2,
+        )
         # ad_{x1} x2 = (w1 x v2 + v1 x w2, w1 x w2)
         k = _SQ3 / 12.0 * h * h
         om[0] = h / 2 * (x1[0] + x2[0]) + k * (
@@ -526,15 +578,52 @@ def _magnus_one(chains, gaits, plan, b, out):
             G_all[s + 1] = g
             for a in range(6):
                 O_all[s + 1, a] = odo[a]
-    out.g_final[b, :, :] = g
-    out.odometry_final[b, :] = odo
+    G_fin[:, :] = g
+    O_fin[:] = odo
 
 
 @njit(cache=True, parallel=True)
 def _magnus_batch(chains, gaits, plan, out):
-    """Every trajectory of the batch, in parallel (:func:`_magnus_one`)."""
-    for b in prange(gaits.offset.shape[0]):
-        _magnus_one(chains, gaits, plan, b, out)
+    """Every trajectory of the batch, in parallel (:func:`_magnus_one`; the tuples' fields
+    are unpacked here, once, for the helpers)."""
+    L, e, axes, offs, res, eta = (
+        chains.lengths,
+        chains.link_axis,
+        chains.axes,
+        chains.offsets,
+        chains.res,
+        chains.eta,
+    )
+    ref, planar = chains.reference, chains.planar
+    ci, OFF, GC, GS, PER = gaits
+    T0, H, n, per, g0, save_all = plan
+    G_all, O_all, G_fin, O_fin = out
+    for b in prange(OFF.shape[0]):
+        c = ci[b]
+        _magnus_one(
+            OFF[b],
+            GC[b],
+            GS[b],
+            PER[b],
+            T0[b],
+            H[b],
+            n,
+            per,
+            L[c],
+            e[c],
+            axes[c],
+            offs[c],
+            res[c],
+            eta[c],
+            ref,
+            planar,
+            g0,
+            save_all,
+            G_all[b],
+            O_all[b],
+            G_fin[b],
+            O_fin[b],
+        )
 
 
 @dataclass(frozen=True)
