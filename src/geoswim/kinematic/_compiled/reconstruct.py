@@ -29,6 +29,14 @@ over small fixed-size arrays so that one step allocates nothing:
 
 Trajectories of a batch run in parallel over cores (``numba.prange``); every compiled function
 is cached on disk (``cache=True``), so the compile cost is paid once per machine.
+
+Calling convention (that of every compiled kernel of the package; see "Compiled kernels" in
+the architecture notes): the kernels take named tuples built and checked on the Python side,
+:class:`ChainArrays` (the model, by :meth:`ChainArrays.pack`), :class:`FourierGaits` and
+:class:`MagnusPlan` (the inputs and step settings, by :func:`pack_fourier`) and
+:class:`Poses` (the outputs); every array float64 (indices int64), C-contiguous and writable,
+so each kernel compiles once per planarity of use.  A wrong layout raises a one-line
+:class:`~geoswim.core.errors.GeoswimError` before numba sees it.
 """
 
 from __future__ import annotations
@@ -36,6 +44,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit, prange
@@ -50,19 +59,23 @@ from geoswim.kinematic.bodies import LinkChain
 __all__ = [
     "BatchReconstruction",
     "ChainArrays",
+    "FourierGaits",
+    "MagnusPlan",
+    "Poses",
     "local_connection",
+    "pack_fourier",
     "reconstruct_batch",
     "reconstruct_fourier",
 ]
 
 Array = NDArray[np.float64]
+IntArray = NDArray[np.int64]
 
 _SQ3 = math.sqrt(3.0)
 _PLANAR = np.array([0, 1, 5], dtype=np.int64)
 
 
-@dataclass(frozen=True)
-class ChainArrays:
+class ChainArrays(NamedTuple):
     """Chains packed for the kernels; every array has a leading batch axis ``C``.
 
     ``lengths (C, n_links)``, ``link_axis (C, 3)``, ``axes (C, n_joints, 3)``,
@@ -92,6 +105,8 @@ class ChainArrays:
                     "all chains of a batch need the same number of links, "
                     "reference link and planarity"
                 )
+        ref = c0.reference
+        assert ref is not None  # LinkChain sets its default reference link on construction
         return cls(
             lengths=np.array([c.lengths for c in chains], dtype=float),
             link_axis=np.array([c.link_axis for c in chains], dtype=float),
@@ -99,19 +114,54 @@ class ChainArrays:
             offsets=np.array([c.offsets for c in chains], dtype=float),
             res=np.ascontiguousarray(np.stack([c.resistances for c in chains])),
             eta=np.ascontiguousarray(np.stack([c.joint_twists() for c in chains])),
-            reference=int(c0.reference),
+            reference=int(ref),
             planar=bool(c0.planar),
         )
 
     @property
     def size(self) -> int:
         """Number of chains in the batch."""
-        return self.lengths.shape[0]
+        return int(self.lengths.shape[0])
 
     @property
     def group_dim(self) -> int:
         """3 for planar chains (SE(2)), 6 for spatial ones (SE(3))."""
         return 3 if self.planar else 6
+
+
+class FourierGaits(NamedTuple):
+    """Trajectory ``b`` runs chain ``chain_index[b]`` on the Fourier gait ``offset[b] (n,)``,
+    ``cos[b], sin[b] (n, K)``, ``period[b]`` (:class:`~geoswim.gaits.FourierGait`)."""
+
+    chain_index: IntArray
+    offset: Array
+    cos: Array
+    sin: Array
+    period: Array
+
+
+class MagnusPlan(NamedTuple):
+    """The steps: trajectory ``b`` takes ``n_steps`` steps of ``h[b]`` from ``t0[b]`` and the
+    pose ``g0 (4, 4)``; ``per > 0``: ``per`` steps span a period exactly (their step maps are
+    reused); ``save_all``: keep every pose, not only the last."""
+
+    t0: Array
+    h: Array
+    n_steps: int
+    per: int
+    g0: Array
+    save_all: bool
+
+
+class Poses(NamedTuple):
+    """Filled by the kernel: ``g (B, n_steps + 1, 4, 4)`` and ``odometry (B, n_steps + 1, 6)``
+    (one row each unless ``save_all``), the last pose ``g_final (B, 4, 4)`` and
+    ``odometry_final (B, 6)``."""
+
+    g: Array
+    odometry: Array
+    g_final: Array
+    odometry_final: Array
 
 
 # -- small dense kernels ---------------------------------------------------------------------
@@ -309,7 +359,18 @@ def _work_size(n_links: int) -> int:
 
 
 @njit(cache=True, parallel=True)
-def _connection_many(alpha, ci, L, e, axes, offs, res, eta, ref, planar, wsize, out):
+def _connection_many(chains, alpha, ci, wsize, out):
+    """``out[b] = A(alpha[b])`` of chain ``ci[b]``, in parallel (the tuple's fields are
+    unpacked here, once, for the helpers)."""
+    L, e, axes, offs, res, eta = (
+        chains.lengths,
+        chains.link_axis,
+        chains.axes,
+        chains.offsets,
+        chains.res,
+        chains.eta,
+    )
+    ref, planar = chains.reference, chains.planar
     for b in prange(alpha.shape[0]):
         c = ci[b]
         W = np.empty(wsize)
@@ -319,7 +380,7 @@ def _connection_many(alpha, ci, L, e, axes, offs, res, eta, ref, planar, wsize, 
 def local_connection(chain: LinkChain | ChainArrays, alpha: ArrayLike) -> Array:
     """``A(alpha)`` compiled; same shape and meaning as :func:`geoswim.kinematic.connection.
     local_connection`: ``(..., group_dim, n_joints)`` with ``xi = -A alpha_dot``."""
-    ca = chain if isinstance(chain, ChainArrays) else ChainArrays.pack(chain)
+    ca = ChainArrays.pack(chain) if isinstance(chain, LinkChain) else _checked(chain)
     a = np.asarray(alpha, dtype=float)
     nj = ca.offsets.shape[1]
     if a.shape[-1:] != (nj,):
@@ -328,20 +389,7 @@ def local_connection(chain: LinkChain | ChainArrays, alpha: ArrayLike) -> Array:
     d = ca.group_dim
     out = np.empty((flat.shape[0], d, nj))
     ci = np.zeros(flat.shape[0], dtype=np.int64)
-    _connection_many(
-        flat,
-        ci,
-        ca.lengths,
-        ca.link_axis,
-        ca.axes,
-        ca.offsets,
-        ca.res,
-        ca.eta,
-        ca.reference,
-        ca.planar,
-        _work_size(ca.lengths.shape[1]),
-        out,
-    )
+    _connection_many(ca, flat, ci, _work_size(ca.lengths.shape[1]), out)
     return out.reshape(*a.shape[:-1], d, nj)
 
 
@@ -535,31 +583,21 @@ def _magnus_one(
 
 
 @njit(cache=True, parallel=True)
-def _magnus_batch(
-    ci,
-    OFF,
-    GC,
-    GS,
-    PER,
-    T0,
-    H,
-    n,
-    per,
-    L,
-    e,
-    axes,
-    offs,
-    res,
-    eta,
-    ref,
-    planar,
-    g0,
-    save_all,
-    G_all,
-    O_all,
-    G_fin,
-    O_fin,
-):
+def _magnus_batch(chains, gaits, plan, out):
+    """Every trajectory of the batch, in parallel (:func:`_magnus_one`; the tuples' fields
+    are unpacked here, once, for the helpers)."""
+    L, e, axes, offs, res, eta = (
+        chains.lengths,
+        chains.link_axis,
+        chains.axes,
+        chains.offsets,
+        chains.res,
+        chains.eta,
+    )
+    ref, planar = chains.reference, chains.planar
+    ci, OFF, GC, GS, PER = gaits
+    T0, H, n, per, g0, save_all = plan
+    G_all, O_all, G_fin, O_fin = out
     for b in prange(OFF.shape[0]):
         c = ci[b]
         _magnus_one(
@@ -647,24 +685,25 @@ def reconstruct_batch(
     B = max(len(chain_list), len(gait_list))
     if len(chain_list) not in (1, B) or len(gait_list) not in (1, B):
         raise GeoswimError("give one chain/gait or one per trajectory (equal lengths)")
-    if not all(isinstance(gt, FourierGait) for gt in gait_list):
+    fourier = [gt for gt in gait_list if isinstance(gt, FourierGait)]
+    if len(fourier) < len(gait_list):
         return _numpy_batch(chain_list, gait_list, B, cycles, steps_per_cycle, t0, g0, save)
     ca = ChainArrays.pack(chain_list)
     nj = ca.offsets.shape[1]
-    for gt in gait_list:
+    for gt in fourier:
         if gt.n != nj:
             raise GeoswimError(
                 f"gait {gt.name!r} has {gt.n} shape variables but the chain has {nj} joints"
             )
-    K = max(gt.order for gt in gait_list)
-    G = len(gait_list)
-    off = np.array([gt.offset for gt in gait_list])
+    K = max(gt.order for gt in fourier)
+    G = len(fourier)
+    off = np.array([gt.offset for gt in fourier])
     cos = np.zeros((G, nj, K))
     sin = np.zeros((G, nj, K))
-    for i, gt in enumerate(gait_list):
+    for i, gt in enumerate(fourier):
         cos[i, :, : gt.order] = gt.cos
         sin[i, :, : gt.order] = gt.sin
-    per = np.array([gt.period for gt in gait_list])
+    per = np.array([gt.period for gt in fourier])
     if G == 1 and B > 1:
         off, cos, sin, per = (np.repeat(x, B, axis=0) for x in (off, cos, sin, per))
     ci = np.zeros(B, dtype=np.int64) if ca.size == 1 else np.arange(B, dtype=np.int64)
@@ -722,7 +761,42 @@ def _numpy_batch(
     )
 
 
-def reconstruct_fourier(
+def _checked(chains: object) -> ChainArrays:
+    """``chains`` if it has the layout :meth:`ChainArrays.pack` builds, else a one-line
+    :class:`~geoswim.core.errors.GeoswimError` (before numba sees it)."""
+    if not isinstance(chains, ChainArrays):
+        raise GeoswimError("chains must be packed by ChainArrays.pack")
+    C = chains.lengths.shape[0] if getattr(chains.lengths, "ndim", 0) == 2 else -1
+    nl = chains.lengths.shape[1] if C >= 0 else -1
+    shapes = {
+        "lengths": (C, nl),
+        "link_axis": (C, 3),
+        "axes": (C, nl - 1, 3),
+        "offsets": (C, nl - 1),
+        "res": (C, nl, 6, 6),
+        "eta": (C, nl - 1, 6),
+    }
+    for name, shape in shapes.items():
+        a = getattr(chains, name)
+        if not (
+            isinstance(a, np.ndarray)
+            and a.dtype == np.float64
+            and a.shape == shape
+            and a.flags.c_contiguous
+            and a.flags.writeable
+        ):
+            raise GeoswimError(
+                f"packed chains: {name} must be a C-contiguous writable float64 array of shape "
+                f"{shape} (build them with ChainArrays.pack)"
+            )
+    if not (isinstance(chains.reference, int) and 0 <= chains.reference < nl):
+        raise GeoswimError(f"packed chains: reference must be a link index in 0..{nl - 1}")
+    if not isinstance(chains.planar, bool):
+        raise GeoswimError("packed chains: planar must be a bool")
+    return chains
+
+
+def pack_fourier(
     chains: ChainArrays,
     chain_index: ArrayLike,
     offset: ArrayLike,
@@ -735,17 +809,15 @@ def reconstruct_fourier(
     t0: float = 0.0,
     g0: ArrayLike | None = None,
     save: str = "final",
-) -> BatchReconstruction:
-    """Array-level :func:`reconstruct_batch`: trajectory ``b`` runs chain
-    ``chain_index[b]`` of the packed ``chains`` on the Fourier gait ``offset[b] (n,)``,
-    ``cos[b], sin[b] (n, K)``, ``period[b]`` (see :class:`~geoswim.gaits.FourierGait`).
-    For sweeps, which build millions of gaits without making objects."""
+) -> tuple[FourierGaits, MagnusPlan]:
+    """The arguments of :func:`reconstruct_fourier` as the kernel's named tuples ``(gaits,
+    plan)``, converted and checked against the packed ``chains``."""
     if save not in ("final", "all"):
         raise GeoswimError(f"save must be 'final' or 'all', got {save!r}")
     positive("cycles", cycles)
     if steps_per_cycle < 4:
         raise GeoswimError(f"steps_per_cycle must be at least 4, got {steps_per_cycle}")
-    ca = chains
+    ca = _checked(chains)
     nj = ca.offsets.shape[1]
     OFF = np.ascontiguousarray(offset, dtype=float)
     B = OFF.shape[0]
@@ -772,45 +844,57 @@ def reconstruct_fourier(
             g_init[:2, :2] = g[:2, :2]
             g_init[:2, 3] = g[:2, 2]
         else:
-            g_init = g.copy()
-    save_all = save == "all"
-    G_all = np.empty((B, n + 1, 4, 4) if save_all else (B, 1, 4, 4))
-    O_all = np.empty((B, n + 1, 6) if save_all else (B, 1, 6))
-    G_fin = np.empty((B, 4, 4))
-    O_fin = np.empty((B, 6))
+            g_init = np.array(g, order="C")
     per = steps_per_cycle if abs(cycles * steps_per_cycle - n) < 1e-9 else 0
-    _magnus_batch(
-        ci,
-        OFF,
-        GC,
-        GS,
-        PER,
-        T0,
-        H,
-        n,
-        per,
-        ca.lengths,
-        ca.link_axis,
-        ca.axes,
-        ca.offsets,
-        ca.res,
-        ca.eta,
-        ca.reference,
-        ca.planar,
-        g_init,
-        save_all,
-        G_all,
-        O_all,
-        G_fin,
-        O_fin,
+    arrays = [np.array(x, order="C") if not x.flags.writeable else x for x in (OFF, GC, GS, PER)]
+    gaits = FourierGaits(ci if ci.flags.writeable else ci.copy(), *arrays)
+    return gaits, MagnusPlan(T0, H, int(n), int(per), g_init, save == "all")
+
+
+def reconstruct_fourier(
+    chains: ChainArrays,
+    chain_index: ArrayLike,
+    offset: ArrayLike,
+    cos: ArrayLike,
+    sin: ArrayLike,
+    period: ArrayLike,
+    *,
+    cycles: float = 1.0,
+    steps_per_cycle: int = 100,
+    t0: float = 0.0,
+    g0: ArrayLike | None = None,
+    save: str = "final",
+) -> BatchReconstruction:
+    """Array-level :func:`reconstruct_batch`: trajectory ``b`` runs chain
+    ``chain_index[b]`` of the packed ``chains`` on the Fourier gait ``offset[b] (n,)``,
+    ``cos[b], sin[b] (n, K)``, ``period[b]`` (see :class:`~geoswim.gaits.FourierGait`).
+    For sweeps, which build millions of gaits without making objects."""
+    gaits, plan = pack_fourier(
+        chains,
+        chain_index,
+        offset,
+        cos,
+        sin,
+        period,
+        cycles=cycles,
+        steps_per_cycle=steps_per_cycle,
+        t0=t0,
+        g0=g0,
+        save=save,
     )
-    rows = _PLANAR if ca.planar else np.arange(6)
-    t = T0[:, None] + H[:, None] * np.arange(n + 1)
+    B, n, planar = gaits.offset.shape[0], plan.n_steps, chains.planar
+    kept = n + 1 if plan.save_all else 1
+    out = Poses(
+        np.empty((B, kept, 4, 4)), np.empty((B, kept, 6)), np.empty((B, 4, 4)), np.empty((B, 6))
+    )
+    _magnus_batch(chains, gaits, plan, out)
+    rows = _PLANAR if planar else np.arange(6)
+    t = plan.t0[:, None] + plan.h[:, None] * np.arange(n + 1)
     return BatchReconstruction(
         t=t,
-        g_final=_to_group(G_fin, ca.planar),
-        odometry_final=O_fin[:, rows],
-        g=_to_group(G_all, ca.planar) if save_all else None,
-        odometry=O_all[..., rows] if save_all else None,
-        planar=ca.planar,
+        g_final=_to_group(out.g_final, planar),
+        odometry_final=out.odometry_final[:, rows],
+        g=_to_group(out.g, planar) if plan.save_all else None,
+        odometry=out.odometry[..., rows] if plan.save_all else None,
+        planar=planar,
     )
