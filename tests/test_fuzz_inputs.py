@@ -1,18 +1,28 @@
-"""Fuzzing the front doors: every command and the public entry points fed malformed numbers,
-strings, files and sizes.
+"""Fuzzing the front doors: every command, the designer's HTTP API and the public entry points
+fed malformed numbers, strings, files and sizes.
 
 CLI: each case ends in exit 0 (the value was acceptable) or exit 2 with exactly one line on
 stderr and no traceback, within a bounded time, and a refused case changes no output file.
-The cases the project promises to refuse (:data:`MUST_REFUSE`) must end in exit 2.  API: each
-call returns or raises :class:`GeoswimError` (Hypothesis, derandomized), never another
-exception.  Budgets are lowered for the run so that an accepted huge value cannot compute
-for long."""
+The cases the project promises to refuse (:data:`MUST_REFUSE`) must end in exit 2.  Designer:
+every request gets a 200 or a 4xx answer whose error is one line, never a 500, within a
+bounded time.  API: each call returns or raises :class:`GeoswimError` (Hypothesis,
+derandomized), never another exception.  Budgets are lowered for the run so that an accepted
+huge value cannot compute for long.
+
+Two profiles.  ``fast`` (the default run) tries on every option a non-number, a non-finite
+number and one more bad value, rotating through the table so that the options together still
+meet every value, and a few Hypothesis examples; ``thorough`` (marked slow, ``-m slow``) tries
+every value on every option and many more examples.
+"""
 
 from __future__ import annotations
 
+import asyncio
 import contextlib
+import json
 import math
 import time
+import zlib
 from pathlib import Path
 
 import numpy as np
@@ -24,10 +34,14 @@ from geoswim.cli import main
 from geoswim.core.errors import GeoswimError
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+LAB_DATA = Path(__file__).resolve().parent / "data" / "lab"
 OLD = b"previous output\n"
 BAD_NUMBERS = ["nan", "inf", "-inf", "-1", "0", "1e300", "1e-300", "abc", ""]
 BAD_SIZES = ["1e12", "1000000000000", "-5", "0", "2.5", "true"]
+#: Values every option meets in the fast profile (the third is chosen per option).
+FAST_ALWAYS = ("abc", "nan")
 PER_CASE_SECONDS = 60
+PROFILES = ["fast", pytest.param("thorough", marks=pytest.mark.slow)]
 
 
 @pytest.fixture(autouse=True)
@@ -40,7 +54,7 @@ def small_budgets(monkeypatch):
 def files(tmp_path):
     """Output paths holding an old file, malformed input files of each kind."""
     out = {}
-    for name in ("a.png", "a.nc", "a.gif", "a.csv", "a.json"):
+    for name in ("a.png", "a.nc", "a.gif", "a.csv", "a.json", "a.toml"):
         p = tmp_path / name
         p.write_bytes(OLD)
         out[name] = p
@@ -54,11 +68,43 @@ def files(tmp_path):
         + ", ".join(["1e-9"] * 200_000)
         + "]\n[[alpha]]\noffset = 0.0\nsin = [0.1]\n"
     )
+    # a valid coil calibration (gain and offset of the shipped two-pair coils)
+    (tmp_path / "cal.json").write_text(
+        json.dumps(
+            {
+                "gain_T_per_A": [[1.0e-3, 0.0], [0.0, 8.0e-4]],
+                "offset_T": [0.0, 0.0],
+            }
+        )
+    )
+    # a tiny sweep: 2 x 2 gait points; a short run: 9 samples, so at most 9 frames
+    (tmp_path / "sweep.toml").write_text(SWEEP_SPEC)
+    (tmp_path / "short.toml").write_text(
+        'kind = "run"\nswimmer = "purcell"\ngait = "'
+        + str(EXAMPLES / "gait_purcell_ellipse.toml")
+        + '"\ncycles = 1\nsteps_per_cycle = 8\n'
+    )
     out["dir"] = tmp_path
     return out
 
 
-def _run(argv: list[str], capsys, outputs: list[Path]) -> tuple[int, str]:
+SWEEP_SPEC = """model = "gait"
+chunk_size = 2
+[fixed]
+swimmer = "purcell"
+gait = "ellipse"
+cycles = 1
+steps_per_cycle = 16
+[axes.radius_1]
+values = [0.1, 0.2]
+[axes.radius_2]
+start = 0.1
+stop = 0.2
+num = 2
+"""
+
+
+def _run(argv: list, capsys, outputs: list[Path]) -> tuple[int, str]:
     before = {p: p.read_bytes() for p in outputs if p.is_file()}
     t0 = time.monotonic()
     try:
@@ -66,6 +112,8 @@ def _run(argv: list[str], capsys, outputs: list[Path]) -> tuple[int, str]:
         code = 0
     except SystemExit as exc:
         code = 0 if exc.code is None else exc.code
+    except Exception as exc:  # a traceback the user would see
+        pytest.fail(f"{argv}: {type(exc).__name__}: {exc}")
     elapsed = time.monotonic() - t0
     err = capsys.readouterr().err
     assert elapsed < PER_CASE_SECONDS, f"{argv}: {elapsed:.0f} s"
@@ -80,10 +128,11 @@ def _run(argv: list[str], capsys, outputs: list[Path]) -> tuple[int, str]:
     return code, err
 
 
-def _cases(f) -> dict[str, tuple[list[str], list[str], list[Path]]]:
+def _cases(f) -> dict[str, tuple[list, list[str], list[Path]]]:
     """command -> (valid base argv, numeric options to fuzz, output files)."""
     d = f["dir"]
     gait = EXAMPLES / "gait_purcell_ellipse.toml"
+    robot = EXAMPLES / "lab" / "run_robot_translation.toml"
     return {
         "connection": (
             ["connection", "purcell", "--alpha", "0.1", "0.2"],
@@ -116,6 +165,19 @@ def _cases(f) -> dict[str, tuple[list[str], list[str], list[Path]]]:
             ["--steps-per-cycle", "--link-length", "--drag-ratio"],
             [],
         ),
+        "optimize-gait": (
+            ["optimize-gait", "purcell", "--order", "1", "--starts", "1", "--out", f["a.toml"]],
+            [
+                "--order",
+                "--starts",
+                "--seed",
+                "--max-rotation",
+                "--max-translation",
+                "--link-length",
+                "--drag-ratio",
+            ],
+            [f["a.toml"]],
+        ),
         "plan3d": (["plan3d", "--target", "1", "0", "0"], ["--tolerance"], []),
         "reorient": (["reorient", "--target-rotvec", "0.1", "0", "0"], ["--tolerance"], []),
         "magnetic simulate": (
@@ -139,12 +201,12 @@ def _cases(f) -> dict[str, tuple[list[str], list[str], list[Path]]]:
                 "--cycles",
                 "4",
             ],
-            ["--fmin", "--fmax", "--points", "--cycles"],
+            ["--fmin", "--fmax", "--points", "--cycles", "--drag", "--amplitude"],
             [],
         ),
         "magnetic limit-cycle": (
             ["magnetic", "limit-cycle", "--m", "1", "2", "--frequency", "5"],
-            ["--frequency", "--amplitude", "--kappa"],
+            ["--frequency", "--amplitude", "--kappa", "--drag"],
             [],
         ),
         "magnetic optimize": (
@@ -159,16 +221,63 @@ def _cases(f) -> dict[str, tuple[list[str], list[str], list[Path]]]:
             ["--radius", "--turns", "--current", "--tolerance"],
             [],
         ),
+        "lab coils drive": (
+            ["lab", "coils", "drive", "--calibration", d / "cal.json", "--out", f["a.csv"]],
+            [
+                "--field-gauss",
+                "--frequency",
+                "--slow-ratio",
+                "--cycles",
+                "--rate",
+                "--current-limit",
+            ],
+            [f["a.csv"]],
+        ),
         "lab servo": (
             ["lab", "servo", "--gait-file", gait, "--out", f["a.csv"]],
             ["--cycles", "--rate"],
             [f["a.csv"]],
         ),
-        "reproduce": (["reproduce", "--out", d / "report", "--only", "fig3.5", "--quick"], [], []),
+        "lab identify": (
+            [
+                "lab",
+                "identify",
+                LAB_DATA / "track_robot.csv",
+                "--model",
+                robot,
+                "--fit",
+                "drag_ratio",
+                "--bootstrap",
+                "0",
+                "--plot",
+                f["a.png"],
+            ],
+            ["--bootstrap", "--start"],
+            [f["a.png"]],
+        ),
+        "animate": (
+            [
+                "animate",
+                d / "short.toml",
+                "--out",
+                f["a.gif"],
+                "--frames",
+                "2",
+                "--fps",
+                "2",
+            ],
+            ["--fps", "--frames"],
+            [f["a.gif"]],
+        ),
+        "sweep": (
+            ["sweep", d / "sweep.toml", "--out", d / "s.zarr", "--workers", "1", "--no-progress"],
+            ["--workers"],
+            [],
+        ),
     }
 
 
-def _with(argv: list[str], option: str, value: str) -> list[str]:
+def _with(argv: list, option: str, value: str) -> list[str]:
     argv = [str(a) for a in argv]
     if option in argv:  # replace the first value of an option already given
         i = argv.index(option)
@@ -176,39 +285,155 @@ def _with(argv: list[str], option: str, value: str) -> list[str]:
     return [*argv, option, value]
 
 
+SIZE_OPTIONS = {
+    "--cycles",
+    "--steps-per-cycle",
+    "--grid",
+    "--points",
+    "--links",
+    "--turns",
+    "--order",
+    "--starts",
+    "--bootstrap",
+    "--frames",
+    "--fps",
+    "--workers",
+    "--rate",
+}
+# values that are legitimately accepted and would run a long valid computation
+ACCEPTED = {"--tolerance": ("1e-300",), "--kappa": ("0",), "--seed": ("0",)}
+# options whose values are not plain numbers: their own bad values
+SPECIAL = {
+    "--start": ["drag_ratio=nan", "drag_ratio=abc", "drag_ratio=1e300", "=1", "drag_ratio", ""],
+}
+
+
+def _values(option: str, profile: str) -> list[str]:
+    """The bad values ``option`` meets in ``profile``."""
+    if option in SPECIAL:
+        values = SPECIAL[option]
+        return values if profile == "thorough" else values[:3]
+    values = BAD_NUMBERS + (BAD_SIZES if option in SIZE_OPTIONS else [])
+    values = [v for v in values if v not in ACCEPTED.get(option, ())]
+    if profile == "thorough":
+        return values
+    rest = [v for v in values if v not in FAST_ALWAYS]
+    return [*FAST_ALWAYS, rest[zlib.crc32(option.encode()) % len(rest)]]
+
+
 COMMANDS = [
     "connection", "simulate", "curvature", "bvi", "controllability", "metric", "evaluate-gait",
-    "plan3d", "reorient",
+    "optimize-gait", "plan3d", "reorient",
     "magnetic simulate", "magnetic sweep-frequency", "magnetic limit-cycle",
-    "magnetic optimize", "lab magnetiser", "lab coils", "lab coils field", "lab servo",
+    "magnetic optimize", "lab magnetiser", "lab coils", "lab coils field", "lab coils drive",
+    "lab servo", "lab identify", "animate", "sweep",
 ]  # fmt: skip
 
 
+@pytest.mark.parametrize("profile", PROFILES)
 @pytest.mark.parametrize("command", COMMANDS)
-def test_cli_numbers_and_sizes(command, files, capsys):
+def test_cli_numbers_and_sizes(command, profile, files, capsys):
     base, options, outputs = _cases(files)[command]
     n = 0
     for option in options:
-        values = BAD_NUMBERS + (BAD_SIZES if option in SIZE_OPTIONS else [])
-        for value in values:
-            if value in ACCEPTED.get(option, ()):
-                continue
-            _run(_with(base, option, value), capsys, outputs)
+        for value in _values(option, profile):
+            argv = _with(base, option, value)
+            if command == "sweep":  # a fresh store per case: refused ones must not create it
+                argv = _with(argv, "--out", str(files["dir"] / f"s{n}.zarr"))
+            code, _ = _run(argv, capsys, outputs)
+            if command == "sweep" and code == 2:
+                assert not (files["dir"] / f"s{n}.zarr").exists(), argv
             n += 1
-    assert n == sum(
-        len([v for v in BAD_NUMBERS + (BAD_SIZES if o in SIZE_OPTIONS else [])
-             if v not in ACCEPTED.get(o, ())])
-        for o in options
-    )  # fmt: skip
+    assert n == sum(len(_values(o, profile)) for o in options) > 0
 
 
-SIZE_OPTIONS = {"--cycles", "--steps-per-cycle", "--grid", "--points", "--links", "--turns"}
-# values that are legitimately accepted and would run a long valid computation
-ACCEPTED = {"--tolerance": ("1e-300",), "--kappa": ("0",)}
+# -- numbers inside files: run files, sweep specs ------------------------------------------
+
+#: TOML values for a number in a file.
+BAD_TOML = ["nan", "inf", "-1", "0", "1e300", "1e-300", "1e12", "true", '"2"', "[1.0]", "{}"]
+RUN_KINEMATIC = (
+    'kind = "run"\nswimmer = "purcell"\n'
+    "[gait]\nperiod = 1.0\n[[gait.alpha]]\noffset = 0.0\nsin = [0.5]\n"
+    "[[gait.alpha]]\noffset = 0.0\ncos = [0.5]\n"
+)
+RUN_MAGNETIC = (
+    'kind = "run"\nmagnetic = { m_t = [1.0, 2.0] }\nfield = { type = "trans", frequency = 5.0 }\n'
+)
+FILE_NUMBERS = {
+    "run": [
+        (RUN_KINEMATIC, "cycles"),
+        (RUN_KINEMATIC, "steps_per_cycle"),
+        (RUN_MAGNETIC, "duration"),
+        (RUN_MAGNETIC, "samples"),
+        (RUN_MAGNETIC, "rtol"),
+        (RUN_MAGNETIC, "atol"),
+        (RUN_MAGNETIC, "q0"),
+    ],
+    "sweep": [
+        (SWEEP_SPEC, "chunk_size"),
+        (SWEEP_SPEC, "num"),
+        (SWEEP_SPEC, "start"),
+        (SWEEP_SPEC, "cycles"),
+        (SWEEP_SPEC, "steps_per_cycle"),
+    ],
+}
+_DEFAULTS = {"duration": "0.4"}
+
+
+def _file_with(text: str, key: str, value: str) -> str:
+    """``text`` with ``key = value`` (replacing the key's line, else added to the top table)."""
+    lines = text.splitlines()
+    for i, line in enumerate(lines):
+        if line.split("=")[0].strip() == key:
+            lines[i] = f"{key} = {value}"
+            return "\n".join(lines) + "\n"
+    head = [k for k, ln in enumerate(lines) if ln.startswith("[")]
+    at = head[0] if head else len(lines)
+    return "\n".join([*lines[:at], f"{key} = {value}", *lines[at:]]) + "\n"
+
+
+@pytest.mark.parametrize("profile", PROFILES)
+@pytest.mark.parametrize("command", list(FILE_NUMBERS))
+def test_file_numbers(command, profile, files, capsys):
+    d = files["dir"]
+    n = 0
+    for text, key in FILE_NUMBERS[command]:
+        values = BAD_TOML if profile == "thorough" else BAD_TOML[n % 3 :: 3]
+        for value in values:
+            body = _file_with(text, key, value)
+            if text is RUN_MAGNETIC and key != "duration":
+                body = _file_with(body, "duration", _DEFAULTS["duration"])
+            path = d / f"case{n}.toml"
+            path.write_text(body)
+            if command == "run":
+                _run(["run", path, "--json"], capsys, [])
+            else:
+                out = d / f"case{n}.zarr"
+                code, _ = _run(
+                    ["sweep", path, "--out", out, "--workers", "1", "--no-progress"], capsys, []
+                )
+                assert code == 0 or not out.exists(), body
+            n += 1
+    assert n > 0
 
 
 def test_cli_files(files, capsys):
     d = files["dir"]
+    (d / "one_row.csv").write_text("I_x,I_y,B_x,B_y\n1,0,1e-3,0\n")
+    (d / "nan.csv").write_text("I_x,I_y,B_x,B_y\n" + "1,nan,1e-3,0\n" * 8)
+    (d / "text.csv").write_text("I_x,I_y,B_x,B_y\n" + "a,b,c,d\n" * 8)
+    (d / "columns.csv").write_text("I_x,B_x\n" + "1,2\n" * 8)
+    (d / "bad.json").write_text("{not json")
+    (d / "list.json").write_text("[1, 2]")
+    (d / "nan.json").write_text('{"gain_T_per_A": [[NaN, 0], [0, 1]], "offset_T": [0, 0]}')
+    (d / "shape.json").write_text('{"gain_T_per_A": [1, 2, 3], "offset_T": [0]}')
+    (d / "samples.json").write_text(
+        '{"gain_T_per_A": [[1e-3, 0], [0, 1e-3]], "offset_T": [0, 0], "samples": "many"}'
+    )
+    (d / "cycle.toml").write_text('kind = "run"\nswimmer = "cycle.toml"\ngait = "translation"\n')
+    drive = ["lab", "coils", "drive", "--out", files["a.csv"], "--calibration"]
+    identify = ["lab", "identify", "--model", EXAMPLES / "lab" / "run_robot_translation.toml"]
+    identify += ["--fit", "drag_ratio", "--bootstrap", "0"]
     cases = [
         ["simulate", "purcell", "--gait-file", d / "binary.toml"],
         ["simulate", "purcell", "--gait-file", d / "empty.toml"],
@@ -218,22 +443,36 @@ def test_cli_files(files, capsys):
         ["run", d / "binary.toml"],
         ["run", d / "bool.toml"],
         ["run", d / "empty.toml"],
+        ["run", d / "cycle.toml"],
         ["sweep", d / "binary.toml", "--out", d / "s.zarr"],
         ["sweep", d / "empty.toml", "--out", d / "s.zarr"],
         ["lab", "align", d / "binary.csv"],
         ["lab", "align", d / "junk.csv"],
         ["lab", "coils", "calibrate", d / "binary.csv"],
+        *(
+            ["lab", "coils", "calibrate", d / name, "--out", files["a.json"]]
+            for name in ("one_row.csv", "nan.csv", "text.csv", "columns.csv", "junk.csv")
+        ),
+        *([*drive, d / f"{name}.json"] for name in ("bad", "list", "nan", "shape", "samples")),
+        [*drive, d / "missing.json"],
+        [*identify, d / "junk.csv"],
+        [*identify, d / "binary.csv"],
+        [*identify, d / "text.csv"],
+        ["lab", "identify", LAB_DATA / "track_robot.csv", "--model", d / "bool.toml",
+         "--fit", "drag_ratio"],
         ["magnetic", "inverse", "--m", "1", "2", "--loop-file", d / "binary.toml"],
         ["animate", d / "binary.toml", "--out", files["a.gif"]],
+        ["animate", d / "cycle.toml", "--out", files["a.gif"]],
         ["simulate", "purcell", "--gait-file", EXAMPLES / "gait_purcell_ellipse.toml",
          "--plot", d / "a.png" / "x.png"],
         ["simulate", "purcell", "--gait-file", EXAMPLES / "gait_purcell_ellipse.toml",
          "--plot", d / "a.txt"],
     ]  # fmt: skip
     for argv in cases:
-        code, _ = _run(argv, capsys, [files["a.gif"], files["a.png"]])
+        code, _ = _run(argv, capsys, [files["a.gif"], files["a.png"], files["a.csv"]])
         assert code == 2, argv
     assert not (d / "s.zarr").exists()
+    assert files["a.json"].read_bytes() == OLD
 
 
 MUST_REFUSE = [
@@ -243,6 +482,12 @@ MUST_REFUSE = [
     ["magnetic", "sweep-frequency", "--m", "1", "2", "--fmin", "1", "--fmax", "9",
      "--points", "1000000"],
     ["magnetic", "limit-cycle", "--links", "100", *(["--m", "1"] * 100), "--frequency", "5"],
+    ["magnetic", "simulate", "--m", "1", "2", "--frequency", "5", "--cycles", "2",
+     "--drag", "1e-300"],
+    ["magnetic", "simulate", "--m", "1", "2", "--frequency", "5", "--cycles", "2",
+     "--amplitude", "1e300"],
+    ["magnetic", "sweep-frequency", "--m", "1", "2", "--fmin", "1", "--fmax", "5",
+     "--points", "3", "--cycles", "4", "--drag", "1e-300"],
     ["magnetic", "optimize", "--eps", "1e6"],
     ["magnetic", "optimize", "--omega", "1e-300"],
     ["lab", "magnetiser", "--gap", "1e6", "--ratio", "2"],
@@ -266,6 +511,158 @@ def test_cli_refuses(argv, files, capsys):
         assert not (files["dir"] / "r" / "index.html").exists()
 
 
+# -- the designer's HTTP API -----------------------------------------------------------------
+
+PURCELL_TOML = 'kind = "swimmer"\npreset = "purcell"\n'
+ELLIPSE = {"kind": "ellipse", "center": [0.0, 0.0], "radii": [0.5, 0.3]}
+TWO_LINK = {"m_t": [0.5, 1.0], "m_n": [0.0, 0.0], "lengths": [1.0, 1.0], "kappa": [0.0]}
+TRANS = {"type": "trans", "B0": 1.0, "frequency": 5.0}
+GAIT_TOML = "period = 1.0\n[[alpha]]\noffset = 0.0\nsin = [0.5]\n[[alpha]]\noffset = 0.0\n"
+#: endpoint -> a valid request.
+ENDPOINTS: dict[str, dict] = {
+    "/api/maps": {"swimmer": {"toml": PURCELL_TOML, "name": "p.toml"}, "grid": 9},
+    "/api/predict": {"swimmer": {"toml": PURCELL_TOML}, "gait": ELLIPSE},
+    "/api/simulate": {"swimmer": {"toml": PURCELL_TOML}, "gait": ELLIPSE, "cycles": 1},
+    "/api/export": {"swimmer": {"toml": PURCELL_TOML}, "gait": ELLIPSE, "cycles": 1},
+    "/api/import": {"kind": "gait", "text": GAIT_TOML, "name": "g.toml"},
+    "/api/magnetic/simulate": {"magnetic": TWO_LINK, "field": TRANS, "cycles": 2},
+    "/api/magnetic/limit-cycle": {"magnetic": TWO_LINK, "field": TRANS, "grid": 9},
+    "/api/magnetic/sweep": {
+        "magnetic": TWO_LINK,
+        "field": TRANS,
+        "fmin": 1.0,
+        "fmax": 5.0,
+        "points": 3,
+        "cycles": 4,
+    },
+    "/api/optimize": {
+        "swimmer": {"toml": PURCELL_TOML},
+        "gait": ELLIPSE,
+        "objective": "displacement",
+        "direction": "x",
+        "order": 1,
+        "starts": 1,
+    },
+}
+JUNK_JSON = [None, True, "abc", -1, 0, 1e300, -1e300, 1e-300, [], {}, [1e300] * 3, "x" * 5000]
+BAD_BODIES = [
+    b"",
+    b"{",
+    b"[]",
+    b"null",
+    b'"text"',
+    b"\xff\xfe\x00",
+    b'{"cycles": NaN}',
+    b'{"cycles": Infinity}',
+    b'{"cycles": 1e999}',
+    b"[" * 100_000,
+    b'{"a": "' + b"x" * 300_000 + b'"}',
+]
+HTTP_SECONDS = 60
+
+
+def _asgi(app, method: str, path: str, body: bytes = b"") -> tuple[int, bytes]:
+    """One request straight to the ASGI application: ``(status, body)``; an exception the
+    application lets out counts as a 500."""
+    scope = {
+        "type": "http",
+        "asgi": {"version": "3.0"},
+        "http_version": "1.1",
+        "method": method,
+        "scheme": "http",
+        "path": path,
+        "raw_path": path.encode(),
+        "query_string": b"",
+        "root_path": "",
+        "headers": [(b"host", b"test"), (b"content-type", b"application/json")],
+        "client": ("127.0.0.1", 1),
+        "server": ("test", 80),
+    }
+    pending = [{"type": "http.request", "body": body, "more_body": False}]
+    status, chunks = 500, []
+
+    async def receive():
+        return pending.pop(0) if pending else {"type": "http.disconnect"}
+
+    async def send(message):
+        nonlocal status
+        if message["type"] == "http.response.start":
+            status = message["status"]
+        elif message["type"] == "http.response.body":
+            chunks.append(message.get("body", b""))
+
+    try:
+        asyncio.run(app(scope, receive, send))
+    except Exception as exc:  # an exception let out is the 500 it would be
+        return 500, repr(exc).encode()
+    return status, b"".join(chunks)
+
+
+def _request(app, path: str, body: bytes, method: str = "POST") -> int:
+    t0 = time.monotonic()
+    status, answer = _asgi(app, method, path, body)
+    elapsed = time.monotonic() - t0
+    what = f"{method} {path} {body[:400]!r}"
+    assert elapsed < HTTP_SECONDS, f"{what}: {elapsed:.0f} s"
+    assert status == 200 or 400 <= status < 500, f"{what}: {status} {answer[:300]!r}"
+    if status != 200:  # the API's {"error": ...}, or the router's plain "Not Found"
+        err = json.loads(answer)["error"] if answer.startswith(b"{") else answer.decode()
+        assert isinstance(err, str), what
+        assert err, what
+        assert "\n" not in err, f"{what}: {err}"
+        assert "Traceback" not in err, f"{what}: {err}"
+    elif path == "/api/optimize":  # an accepted search runs in the background: stop it
+        job = json.loads(answer)["job"]
+        assert _asgi(app, "POST", f"/api/optimize/{job}/cancel")[0] == 200
+        for _ in range(600):
+            state = json.loads(_asgi(app, "GET", f"/api/optimize/{job}")[1])["state"]
+            if state != "running":
+                break
+            time.sleep(0.1)
+    return status
+
+
+def _variants(req: dict, profile: str) -> list[dict]:
+    """``req`` with each key (and each key of its tables) set to junk, or removed."""
+    junk = JUNK_JSON if profile == "thorough" else JUNK_JSON[::3]
+    out: list[dict] = []
+    for key, value in req.items():
+        out.append({k: v for k, v in req.items() if k != key})
+        out += [{**req, key: j} for j in junk]
+        if isinstance(value, dict):
+            for inner in value:
+                pick = junk if profile == "thorough" else junk[len(inner) % len(junk) :][:2]
+                out += [{**req, key: {**value, inner: j}} for j in pick]
+    return out
+
+
+@pytest.fixture(scope="module")
+def designer_app():
+    pytest.importorskip("starlette")
+    from geoswim.designer.app import create_app
+
+    return create_app(warm=False)
+
+
+@pytest.mark.parametrize("profile", PROFILES)
+@pytest.mark.parametrize("path", list(ENDPOINTS))
+def test_designer_requests(path, profile, designer_app):
+    app = designer_app
+    assert _request(app, path, json.dumps(ENDPOINTS[path]).encode()) == 200
+    bodies = BAD_BODIES if profile == "thorough" else BAD_BODIES[len(path) % 2 :: 2]
+    for body in bodies:
+        assert _request(app, path, body) != 200 or body in (b"", b'{"cycles": NaN}')
+    for req in _variants(ENDPOINTS[path], profile):
+        _request(app, path, json.dumps(req).encode())
+
+
+def test_designer_unknown_jobs_and_paths(designer_app):
+    app = designer_app
+    for job in ("nope", "0" * 1000, "%00", "../../etc"):
+        assert _request(app, f"/api/optimize/{job}", b"", "GET") == 404
+        assert _request(app, f"/api/optimize/{job}/cancel", b"{}") == 404
+
+
 # -- API -------------------------------------------------------------------------------------
 
 junk = st.one_of(
@@ -276,12 +673,18 @@ junk = st.one_of(
     st.text(max_size=5),
     st.lists(st.floats(allow_nan=True, allow_infinity=True), max_size=3),
 )
-API = settings(
-    max_examples=40,
-    derandomize=True,
-    deadline=None,
-    suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture],
-)
+_API = {
+    "derandomize": True,
+    "deadline": None,
+    "suppress_health_check": [HealthCheck.too_slow, HealthCheck.function_scoped_fixture],
+}
+FAST = settings(max_examples=12, **_API)
+THOROUGH = settings(max_examples=200, **_API)
+
+
+def _profiles(body, **strategies):
+    """The fast test (default run) and the thorough one (slow) of a Hypothesis ``body``."""
+    return FAST(given(**strategies)(body)), pytest.mark.slow(THOROUGH(given(**strategies)(body)))
 
 
 def _api(fn, *args, **kwargs):
@@ -289,9 +692,7 @@ def _api(fn, *args, **kwargs):
         fn(*args, **kwargs)
 
 
-@API
-@given(a1=junk, a2=junk)
-def test_api_connection_and_curvature(a1, a2):
+def _connection_and_curvature(a1, a2):
     from geoswim.kinematic.bodies import purcell
     from geoswim.kinematic.connection import connection_derivative, local_connection
     from geoswim.kinematic.geometry.curvature import curvature
@@ -301,6 +702,11 @@ def test_api_connection_and_curvature(a1, a2):
     for fn in (local_connection, connection_derivative, curvature):
         _api(fn, chain, alpha)
     _api(local_connection, "purcell", [0.1, 0.2])
+
+
+test_api_connection_and_curvature, test_api_connection_and_curvature_thorough = _profiles(
+    _connection_and_curvature, a1=junk, a2=junk
+)
 
 
 def test_api_refuses_nan_and_folded_shapes():
@@ -322,9 +728,7 @@ def test_api_refuses_nan_and_folded_shapes():
                 fn(chain, bad)
 
 
-@API
-@given(cycles=junk, steps=junk, t0=junk)
-def test_api_simulate_gait(cycles, steps, t0):
+def _simulate_gait(cycles, steps, t0):
     from geoswim.gaits import circle
     from geoswim.kinematic.bodies import purcell
     from geoswim.kinematic.simulate import simulate_gait
@@ -339,17 +743,46 @@ def test_api_simulate_gait(cycles, steps, t0):
     )
 
 
-@API
-@given(kind=st.sampled_from(["trans", "sin", "bogus"]), amplitude=junk, frequency=junk)
-def test_api_magnetic_inputs(kind, amplitude, frequency):
+test_api_simulate_gait, test_api_simulate_gait_thorough = _profiles(
+    _simulate_gait, cycles=junk, steps=junk, t0=junk
+)
+
+
+def _magnetic_inputs(kind, amplitude, frequency):
     from geoswim.magnetic.analysis import make_input
 
     _api(make_input, kind, amplitude, frequency)
 
 
-@API
-@given(rtol=junk, atol=junk, cycles=junk)
-def test_api_sweep_specs(rtol, atol, cycles):
+test_api_magnetic_inputs, test_api_magnetic_inputs_thorough = _profiles(
+    _magnetic_inputs,
+    kind=st.sampled_from(["trans", "sin", "bogus"]),
+    amplitude=junk,
+    frequency=junk,
+)
+
+
+def _magnetic_chain_runs(c_t, kappa, duration):
+    from geoswim.magnetic import MagneticChain, simulate_magnetic, u_trans
+
+    def run():
+        chain = MagneticChain(m_t=(1.0, 2.0), c_t=c_t, kappa=kappa)
+        simulate_magnetic(chain, u_trans(1.0, 5.0), np.array([0.0, 0.5 * duration, duration]))
+
+    t0 = time.monotonic()
+    _api(run)
+    assert time.monotonic() - t0 < PER_CASE_SECONDS
+
+
+test_api_magnetic_chain_runs, test_api_magnetic_chain_runs_thorough = _profiles(
+    _magnetic_chain_runs,
+    c_t=st.one_of(junk, st.floats(1e-300, 1e300)),
+    kappa=st.one_of(junk, st.floats(0, 1e300)),
+    duration=st.floats(allow_nan=True, allow_infinity=True),
+)
+
+
+def _sweep_specs(rtol, atol, cycles):
     from geoswim.sweep import spec_from_mapping
 
     _api(
@@ -360,6 +793,11 @@ def test_api_sweep_specs(rtol, atol, cycles):
             "axes": {"frequency": {"values": [1.0, 2.0]}},
         },
     )
+
+
+test_api_sweep_specs, test_api_sweep_specs_thorough = _profiles(
+    _sweep_specs, rtol=junk, atol=junk, cycles=junk
+)
 
 
 def test_api_wrong_types_are_geoswim_errors():

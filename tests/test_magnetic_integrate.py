@@ -177,3 +177,43 @@ def test_sinusoid_refuses_a_scalar_where_a_pair_is_needed(part):
     assert f.amplitude == (0.0, 1.0)
     assert f.phase == (0.5, 0.0)
     assert f.offset == (0.0, 0.0)
+
+
+@pytest.mark.parametrize(
+    "chain",
+    [
+        MagneticChain(m_t=(1.0, 2.0), c_t=1e-4),  # relaxes 1000 times faster than the default
+        MagneticChain(m_t=(1.0, 2.0), kappa=0.3),  # stiff spring: alpha = 3
+        MagneticChain(m_t=(0.2, 40.0, 1.0), c_t=(0.1, 0.001, 0.1)),  # one light, strong link
+        MagneticChain(m_t=(3.0,), c_t=1e-3),
+    ],
+    ids=["fast", "spring", "uneven", "one link"],
+)
+def test_least_steps_is_a_lower_bound_on_the_integrators_steps(chain):
+    """The stiffness estimate that refuses hopeless runs up front never exceeds the steps an
+    integration really takes (DP8: 12 new right-hand sides per attempted step)."""
+    from geoswim.magnetic.simulate import least_steps
+
+    field = u_trans(1.0, 5.0)
+    seg = field.segments(chain.T_m, chain.field_scale)
+    t = np.linspace(0.0, 0.4, 5)
+    nd = chain.nondim()
+    _, status, nfev = integrate_batch(
+        nd.packed(), seg, np.zeros(chain.n_states), t / chain.T_m, rtol=1e-8, atol=1e-10
+    )
+    assert status[0] == 0
+    bound = least_steps(nd, seg, t[-1] / chain.T_m)
+    assert 0 < bound <= nfev[0] / 12, (bound, nfev[0] / 12)
+
+
+def test_hopelessly_stiff_runs_are_refused_before_integrating():
+    field = u_trans(1.0, 5.0)
+    t = np.linspace(0.0, 0.4, 5)
+    for chain in (
+        MagneticChain(m_t=(1.0, 2.0), c_t=1e-300),
+        MagneticChain(m_t=(1, 2), kappa=1e300),
+    ):
+        with pytest.raises(GeoswimError, match="integrator steps, more than the 10,000,000"):
+            simulate_magnetic(chain, field, t)
+        with pytest.raises(GeoswimError, match="integrator steps"):
+            simulate_magnetic_batch([chain, MagneticChain(m_t=(1.0, 2.0))], field, t)

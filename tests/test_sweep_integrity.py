@@ -316,3 +316,36 @@ def test_pool_workers_end_with_their_driver(tmp_path, sig):
     while any(_alive(w) for w in workers) and time.monotonic() < deadline:
         time.sleep(0.1)
     assert not any(_alive(w) for w in workers)
+
+
+@pytest.mark.slow  # a LocalCluster takes a minute to start on a loaded machine
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
+@pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGTERM])
+def test_dask_workers_end_with_their_driver(tmp_path, sig):
+    pytest.importorskip("distributed")
+    spec = tmp_path / "spec.toml"
+    spec.write_text(SLOW_SPEC)
+    driver = subprocess.Popen(
+        _cli(spec, tmp_path / "s.zarr", "--workers", "2", "--scheduler", "local"),
+        stderr=subprocess.DEVNULL,
+    )
+    deadline = time.monotonic() + 240
+    workers: list[int] = []
+    while time.monotonic() < deadline and driver.poll() is None:
+        # the LocalCluster's worker processes, once they compute (numba loaded)
+        workers = [
+            k
+            for k in _children(driver.pid)
+            if "spawn_main" in Path(f"/proc/{k}/cmdline").read_text(errors="replace")
+            and "numba" in Path(f"/proc/{k}/maps").read_text(errors="replace")
+        ]
+        if len(workers) == 2:
+            break
+        time.sleep(0.2)
+    assert len(workers) == 2, "the cluster did not start"
+    os.kill(driver.pid, sig)
+    driver.wait(timeout=30)
+    deadline = time.monotonic() + 10
+    while any(_alive(w) for w in workers) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert not any(_alive(w) for w in workers)

@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import json
-import math
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from geoswim.core import validate
 from geoswim.core.errors import GeoswimError
 
 if TYPE_CHECKING:
@@ -76,10 +76,10 @@ def emit_json(obj: Any) -> None:
 
 
 def finite(name: str, *values: float) -> None:
-    """Refuse NaN or infinite numbers with a message naming the option."""
+    """Refuse NaN or infinite numbers with a message naming the option
+    (:func:`geoswim.core.validate.finite` on each value)."""
     for v in values:
-        if not math.isfinite(v):
-            raise GeoswimError(f"{name} must be finite, got {v}")
+        validate.finite(name, v)
 
 
 def length_unit_option(value: str) -> LengthUnit:

@@ -9,6 +9,7 @@ import typer
 
 from geoswim.cli._common import emit_json, finite, output_path, print_fields, save_figure
 from geoswim.core.errors import GeoswimError
+from geoswim.core.validate import positive
 
 if TYPE_CHECKING:  # imported where used: `geoswim --help` loads no model code
     import numpy as np
@@ -55,12 +56,8 @@ def load_swimmer(
                 f'{name} is not a swimmer file: SWIMMER takes a preset or a kind = "swimmer" file'
             )
         return chain
-    finite("--link-length", link_length)
-    finite("--drag-ratio", drag_ratio)
-    if link_length <= 0:
-        raise GeoswimError(f"--link-length must be positive, got {link_length}")
-    if drag_ratio <= 0:
-        raise GeoswimError(f"--drag-ratio must be positive, got {drag_ratio}")
+    positive("--link-length", link_length)
+    positive("--drag-ratio", drag_ratio)
     return get_swimmer(name, link_length=link_length, drag_ratio=drag_ratio, drag=drag)
 
 

@@ -9,6 +9,7 @@ import typer
 from geoswim.cli._common import emit_json, finite, output_path, save_figure
 from geoswim.cli._core import load_swimmer, resolve_gait
 from geoswim.core.errors import GeoswimError
+from geoswim.core.validate import positive
 
 __all__ = ["register"]
 
@@ -48,7 +49,6 @@ def coils_cmd(
         return  # the subcommand's own options apply
     import numpy as np
 
-    from geoswim.core.validate import positive
     from geoswim.lab import CoilSystem, HelmholtzPair
 
     positive("--radius", radius)
@@ -211,9 +211,7 @@ def align_cmd(
     from geoswim.kinematic.simulate import simulate_gait
     from geoswim.lab import align, load_tracker_csv
 
-    finite("--period", period)
-    if period <= 0:
-        raise GeoswimError("--period must be positive")
+    positive("--period", period)
     tr = load_tracker_csv(tracked, units=units)
     chain = load_swimmer("swimmer3d", link_length=link_length)
     g = resolve_gait(chain, gait, None).with_period(period)

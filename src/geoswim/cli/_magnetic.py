@@ -11,6 +11,7 @@ from typer.core import TyperCommand
 
 from geoswim.cli._common import emit_json, finite
 from geoswim.core.errors import GeoswimError
+from geoswim.core.validate import integer, non_negative, positive
 
 __all__ = ["register"]
 
@@ -53,18 +54,14 @@ def _chain(links: int, m: list[float], kappa: float, drag: float, amplitude: flo
     field scale (which sets ``T_m``)."""
     from geoswim.magnetic import MagneticChain
 
-    if links < 1:
-        raise GeoswimError(f"--links must be >= 1, got {links}")
+    integer("--links", links, minimum=1)
     if len(m) != links:
         raise GeoswimError(f"--m needs one magnetisation per link: {links} values, got {len(m)}")
     finite("--m", *m)
     finite("--kappa", kappa)
     finite("--drag", drag)
-    finite("--amplitude", amplitude)
-    if kappa < 0:
-        raise GeoswimError(f"--kappa must be >= 0, got {kappa}")
-    if not amplitude > 0:
-        raise GeoswimError(f"--amplitude must be > 0, got {amplitude}")
+    non_negative("--kappa", kappa)
+    positive("--amplitude", amplitude)
     return MagneticChain(m_t=tuple(m), kappa=kappa, c_t=drag, field_scale=amplitude)
 
 
@@ -123,8 +120,7 @@ def register(app: typer.Typer, magnetic_app: typer.Typer) -> None:
 
         fld = _field(input, amplitude, frequency)
         ch = _chain(links, m, kappa, drag, amplitude)
-        if cycles < 1:
-            raise GeoswimError(f"--cycles must be >= 1, got {cycles}")
+        integer("--cycles", cycles, minimum=1)
         th0 = _theta0(theta0, links)
         check_integration_size(f"--cycles {cycles}", n_links=links, periods=cycles, samples=cycles)
         Y = simulate_magnetic_batch(ch, fld, np.arange(cycles + 1) / frequency, q0=th0).states[0]
@@ -171,8 +167,8 @@ def register(app: typer.Typer, magnetic_app: typer.Typer) -> None:
         finite("--fmax", fmax)
         if not (0 < fmin <= fmax):
             raise GeoswimError(f"need 0 < --fmin <= --fmax, got {fmin}, {fmax}")
-        if points < 1 or cycles < 2:
-            raise GeoswimError("--points must be >= 1 and --cycles >= 2")
+        integer("--points", points, minimum=1)
+        integer("--cycles", cycles, minimum=2)
         from geoswim.magnetic.analysis import check_integration_size
 
         check_integration_size(

@@ -7,15 +7,13 @@ from pathlib import Path
 import typer
 
 from geoswim.cli._common import emit_json, finite, output_path, save_figure
-from geoswim.core.errors import GeoswimError
+from geoswim.core.validate import positive
 
 __all__ = ["register"]
 
 
 def _positive(name: str, value: float) -> None:
-    finite(name, value)
-    if value <= 0:
-        raise GeoswimError(f"{name} must be positive, got {value}")
+    positive(name, value)
 
 
 PRIMITIVES = typer.Option(

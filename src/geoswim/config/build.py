@@ -25,6 +25,7 @@ from geoswim.config.schema import (
     SwimmerSpec,
     TransField,
 )
+from geoswim.core import budget
 from geoswim.core.errors import GeoswimError
 from geoswim.core.hydro import DragModel, RFTDrag, thesis_planar_K, thesis_spatial_K
 from geoswim.core.messages import field_error, field_path
@@ -307,6 +308,11 @@ class RunConfig:
             )
         from geoswim.magnetic.simulate import simulate_magnetic
 
+        budget.check(
+            f"a run of {self.samples} samples",
+            nbytes=float(self.samples) * (self.swimmer.n_states + 2) * 8 * 3,
+            advice="ask for fewer samples",
+        )
         t = np.linspace(0.0, self.duration, self.samples)
         return simulate_magnetic(
             self.swimmer,

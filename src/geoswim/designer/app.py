@@ -69,6 +69,8 @@ async def _body(request: Request) -> dict:
         data = json.loads(raw or b"{}")
     except (ValueError, UnicodeDecodeError):
         raise GeoswimError("the request is not valid JSON") from None
+    except RecursionError:
+        raise GeoswimError("the request nests its JSON too deeply") from None
     if not isinstance(data, dict):
         raise GeoswimError("the request must be a JSON object")
     return data

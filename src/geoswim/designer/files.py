@@ -28,9 +28,14 @@ MAX_UPLOAD_BYTES = 64 * 1024
 _SAFE = re.compile(r"[^A-Za-z0-9_.-]+")
 
 
+#: Longest file name kept for an upload (longer ones are cut: the file system takes 255 bytes).
+_MAX_NAME = 120
+
+
 def _safe_name(name: str) -> str:
     base = _SAFE.sub("_", Path(name or "upload.toml").name).strip("._") or "upload"
-    return base if base.endswith(".toml") else base + ".toml"
+    base = base.removesuffix(".toml")[:_MAX_NAME]
+    return base + ".toml"
 
 
 def _check_size(text: str, name: str) -> None:

@@ -103,10 +103,11 @@ from scipy.interpolate import CubicSpline
 from scipy.optimize import minimize
 from threadpoolctl import threadpool_limits
 
+from geoswim.core import budget
 from geoswim.core.errors import GeoswimError
 from geoswim.core.lie import SE2, SE3, SO3, LieGroup
 from geoswim.core.units import LengthUnit, length_scale
-from geoswim.core.validate import choice, integer, positive
+from geoswim.core.validate import choice, in_range, integer
 from geoswim.gaits import FourierGait, Gait
 from geoswim.kinematic.bodies import LinkChain, segment_closest_parameters
 from geoswim.kinematic.connection import local_connection
@@ -841,11 +842,15 @@ def _fourier_params(g: FourierGait) -> Array:
     return np.hstack([g.offset[:, None], g.cos, g.sin]).reshape(-1)
 
 
+#: Largest finite leakage bound (per cycle, rad or length units): beyond it nothing is bounded.
+MAX_BOUND = 1e6
+
+
 def _bound(name: str, value: float | None) -> float | None:
-    """A leakage bound: positive, or None / infinity for none."""
+    """A leakage bound: in ``(0, MAX_BOUND]``, or None / infinity for none."""
     if value is None or (isinstance(value, float) and value == math.inf):
         return None
-    return positive(name, value)
+    return in_range(name, value, 0.0, MAX_BOUND, closed=(False, True))
 
 
 def _resolve_direction(chain: LinkChain, direction: str) -> int:
@@ -918,6 +923,13 @@ def optimize_gait(
         "steps_per_cycle",
         max(48, 12 * order) if steps_per_cycle is None else steps_per_cycle,
         minimum=8,
+    )
+    n_params = chain.n_joints * (2 * order + 1)
+    budget.check(
+        f"optimising a gait of order {order} from {starts} starts",
+        nbytes=float(steps) * n_params * chain.n_joints * 8 * 4,
+        seconds=float(starts) * max_iterations * steps * n_params * 1e-6,
+        advice="ask for a lower order or fewer starts",
     )
     rotation = direction.startswith("theta")
     if max_rotation is None and (not rotation or not chain.planar):

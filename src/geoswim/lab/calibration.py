@@ -33,7 +33,7 @@ from numpy.typing import ArrayLike, NDArray
 from geoswim.core.errors import GeoswimError
 from geoswim.core.files import read_text, write_text_atomic
 from geoswim.core.jsonio import to_jsonable
-from geoswim.core.validate import finite_array, positive
+from geoswim.core.validate import finite_array, integer, positive
 from geoswim.lab.coils import CoilSystem
 from geoswim.lab.tables import CURRENT_UNITS, FIELD_UNITS, read_table
 
@@ -256,13 +256,25 @@ def load_calibration(path: str | Path) -> CoilCalibration:
             f"columns (coil pairs), got {K.shape}"
         )
     nan = np.full_like(K, math.nan)
+    try:  # the fit's uncertainties: optional, NaN where the file has none
+        gain_std = np.asarray(d.get("gain_std_T_per_A", nan), dtype=float)
+        offset_std = np.asarray(d.get("offset_std_T", np.full_like(b, math.nan)), dtype=float)
+        rms = d.get("rms_residual_T")
+        if isinstance(rms, bool) or not isinstance(rms, int | float | None):
+            raise TypeError(rms)
+        rms_residual = math.nan if rms is None else float(rms)
+        samples = integer("samples", d.get("samples") or 0, minimum=0)
+    except (TypeError, ValueError):
+        raise GeoswimError(f"{path}: the fit's uncertainties must be numbers") from None
+    except GeoswimError as err:
+        raise GeoswimError(f"{path}: {err}") from None
     return CoilCalibration(
         gain=K,
         offset=b,
-        gain_std=np.asarray(d.get("gain_std_T_per_A", nan), dtype=float),
-        offset_std=np.asarray(d.get("offset_std_T", np.full_like(b, math.nan)), dtype=float),
-        rms_residual=float(d.get("rms_residual_T") or math.nan),
-        samples=int(d.get("samples") or 0),
+        gain_std=gain_std,
+        offset_std=offset_std,
+        rms_residual=rms_residual,
+        samples=samples,
     )
 
 

@@ -112,8 +112,8 @@ class HelmholtzPair:
             raise GeoswimError(f"a coil needs at least one turn, got {self.turns}")
         if self.axis not in _AXES:
             raise GeoswimError(f"coil axis must be one of x, y, z, got {self.axis!r}")
-        if self.separation is not None and not self.separation > 0:
-            raise GeoswimError(f"coil separation must be positive, got {self.separation}")
+        if self.separation is not None:
+            positive("coil separation", self.separation)
 
     @property
     def spacing(self) -> float:

@@ -57,7 +57,7 @@ from scipy.stats import t as student_t
 from geoswim.core.errors import GeoswimError
 from geoswim.core.hydro import RFTDrag
 from geoswim.core.plotting import PlotResult, axes_for
-from geoswim.core.validate import choice, integer, non_negative
+from geoswim.core.validate import choice, in_range, integer, non_negative
 from geoswim.gaits import FourierGait
 from geoswim.kinematic.bodies import LinkChain
 from geoswim.kinematic.simulate import simulate_gait
@@ -465,9 +465,12 @@ def identify(
             raise GeoswimError(f"no starting value for {n!r}: give one")
         if n == "kappa":
             non_negative("kappa", v)
-    scales = np.array([exps[0].model.scale(n, v) for n, v in zip(names, x0, strict=True)])
     lo = np.array([exps[0].model.bounds(n)[0] for n in names])
     hi = np.array([exps[0].model.bounds(n)[1] for n in names])
+    for n, v, a, b in zip(names, x0, lo, hi, strict=True):
+        if n in (start or {}) and not a <= v <= b:
+            in_range(f"starting value {n}", v, a, b)
+    scales = np.array([exps[0].model.scale(n, v) for n, v in zip(names, x0, strict=True)])
     x0 = np.clip(x0, lo, hi)
     _check_rank(_jacobian(exps, names, x0, scales), names, scales, "at the starting values")
 
@@ -495,7 +498,13 @@ def identify(
     if dof < 1:
         raise GeoswimError(f"{n_data} tracked coordinates are too few for the fit: track longer")
     s2 = float(r @ r) / dof
-    cov = s2 * np.linalg.inv(J.T @ J)
+    try:
+        cov = s2 * np.linalg.inv(J.T @ J)
+    except np.linalg.LinAlgError:
+        raise GeoswimError(
+            f"{', '.join(repr(n) for n in names)}: the fit's normal matrix is singular at the "
+            "estimate; not identifiable from the data given"
+        ) from None
     std = np.sqrt(np.diag(cov))
     q = float(student_t.ppf(0.975, dof))
     ci = np.column_stack([xhat - q * std, xhat + q * std])

@@ -14,7 +14,6 @@ links so that their magnetisations have the wanted ratios.  Here
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -24,6 +23,7 @@ from scipy.optimize import brentq
 
 from geoswim.core.errors import GeoswimError
 from geoswim.core.extras import missing_extra
+from geoswim.core.validate import finite_array, positive
 
 try:
     import magpylib as magpy
@@ -52,9 +52,7 @@ class Magnetiser:
 
     def __post_init__(self) -> None:
         for name in ("diameter", "height", "remanence", "gap"):
-            v = getattr(self, name)
-            if not (math.isfinite(v) and v > 0):
-                raise GeoswimError(f"magnetiser {name} must be positive, got {v}")
+            positive(f"magnetiser {name}", getattr(self, name))
         size = max(self.diameter, self.height)
         if self.gap > MAX_GAP_SIZES * size:
             raise GeoswimError(
@@ -138,9 +136,11 @@ class MagnetiserCalibration:
         """Heights at which to hang links so that their magnetisations (taken proportional to
         the field, as the thesis assumes) are in ``ratios``; the strongest link gets
         ``strongest`` tesla (default: the largest calibrated field)."""
-        r = np.asarray(ratios, dtype=float)
-        if r.ndim != 1 or r.size == 0 or np.any(r <= 0) or not np.all(np.isfinite(r)):
-            raise GeoswimError("magnetisation ratios must be positive numbers")
+        r = finite_array("magnetisation ratios", ratios, shape=(None,))
+        if r.size == 0:
+            raise GeoswimError("magnetisation ratios: give at least one")
+        for v in r:
+            positive("magnetisation ratio", v)
         _, Bz = self._branch()
         top = float(Bz.max()) if strongest is None else float(strongest)
         return np.array([self.height_for_field(top * v / r.max()) for v in r])

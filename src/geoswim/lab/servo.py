@@ -24,6 +24,7 @@ from numpy.typing import NDArray
 
 from geoswim.core.errors import GeoswimError
 from geoswim.core.files import atomic_path
+from geoswim.core.validate import integer, positive
 from geoswim.gaits import FourierGait
 from geoswim.kinematic.bodies import LinkChain
 
@@ -86,8 +87,8 @@ def servo_program(
         raise GeoswimError(
             f"gait has {gait.n} shape variables, {chain.name} has {chain.n_joints} joints"
         )
-    if not (math.isfinite(rate) and rate > 0) or cycles < 1:
-        raise GeoswimError("rate must be positive and cycles at least 1")
+    rate = positive("rate", rate)
+    cycles = integer("cycles", cycles, minimum=1)
     n = round(cycles * gait.period * rate)
     t = np.arange(n + 1) / rate
     if neutral not in ("gait", "straight"):

@@ -23,7 +23,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from geoswim.core import budget
 from geoswim.core.errors import GeoswimError
-from geoswim.core.validate import choice, finite, integer
+from geoswim.core.validate import choice, finite, finite_array, integer, positive
 from geoswim.magnetic.fields import (
     Harmonic,
     Rotated,
@@ -34,7 +34,7 @@ from geoswim.magnetic.fields import (
     u_trans,
 )
 from geoswim.magnetic.model import TABLE_4_1, MagneticChain
-from geoswim.magnetic.simulate import simulate_magnetic_batch
+from geoswim.magnetic.simulate import seconds_per_step, simulate_magnetic_batch
 
 __all__ = [
     "PRINTED_TABLES",
@@ -75,13 +75,13 @@ def check_integration_size(
     ``n_links`` links over ``periods`` field periods with ``samples`` saved states each whose
     memory or time is out of proportion.  Estimate: about 200 adaptive steps of 13 stages per
     period, each stage a dense solve of ``N + 2`` unknowns (``~(N + 2)^3`` operations at
-    ``~1e9`` per second, at least ``1e-7`` s)."""
+    ``~1e9`` per second, at least ``1e-7`` s: :func:`~geoswim.magnetic.simulate.seconds_per_step`).
+    The stiffness of each run is checked by the simulation itself, before it integrates."""
     n = float(n_links) + 2
-    stage = max(n**3 * 1e-9, 1e-7)
     budget.check(
         what,
         nbytes=float(trajectories) * (float(samples) + 1) * n * 8 * 3,
-        seconds=float(trajectories) * float(periods) * 200 * 13 * stage,
+        seconds=float(trajectories) * float(periods) * 200 * seconds_per_step(n_links),
         advice="ask for fewer cycles, points or links",
     )
 
@@ -191,9 +191,11 @@ def frequency_sweep(
     ``cycles``) [L]; ``attrs["peak_frequency"]`` is the grid maximum of the speed refined by
     a parabola through its neighbours.
     """
-    fr = np.asarray(frequencies, dtype=float).reshape(-1)
-    if fr.size < 1 or not np.all(np.isfinite(fr)) or np.any(fr <= 0):
-        raise GeoswimError("frequencies must be finite and > 0 Hz")
+    fr = finite_array("frequencies", frequencies).reshape(-1)
+    if fr.size < 1:
+        raise GeoswimError("frequencies: give at least one")
+    for f in fr:
+        positive("frequency [Hz]", f)
     B0 = chain.field_scale if amplitude is None else amplitude
     cycles = integer("cycles", cycles, minimum=2)
     check_integration_size(

@@ -50,9 +50,18 @@ TABLE_4_1 = {
 
 
 def _per_link(name: str, value: float | ArrayLike, n: int) -> tuple[float, ...]:
-    arr = np.atleast_1d(np.asarray(value, dtype=float))
+    if isinstance(value, bool) or (
+        isinstance(value, list | tuple) and any(isinstance(v, bool) for v in value)
+    ):
+        raise GeoswimError(f"{name} must be numbers, not booleans, got {value!r}")
+    try:
+        arr = np.atleast_1d(np.asarray(value, dtype=float))
+    except (TypeError, ValueError):
+        raise GeoswimError(
+            f"{name} must be a number or one per link/joint, got {value!r}"
+        ) from None
     if arr.size == 1:
-        arr = np.full(n, float(arr[0]))
+        arr = np.full(n, float(arr.reshape(-1)[0]))
     if arr.shape != (n,):
         raise GeoswimError(f"{name} needs 1 or {n} values (one per link/joint), got {arr.size}")
     if not np.all(np.isfinite(arr)):
@@ -181,9 +190,9 @@ class MagneticChain:
         a["m_n"] = _per_link("m_n", 0.0 if self.m_n is None else self.m_n, n)
         a["lengths"] = _per_link("lengths", self.lengths, n)
         a["c_t"] = _per_link("c_t", self.c_t, n)
-        a["c_n"] = _per_link(
-            "c_n", self.c_n if self.c_n is not None else 2 * np.asarray(a["c_t"]), n
-        )
+        with np.errstate(over="ignore"):  # 2 c_t beyond the float range: refused below
+            c_n = self.c_n if self.c_n is not None else 2 * np.asarray(a["c_t"])
+        a["c_n"] = _per_link("c_n", c_n, n)
         a["magnetization"] = _per_link("magnetization", self.magnetization, n)
         a["volume"] = _per_link("volume", self.volume, n)
         for name in ("lengths", "c_t", "c_n", "magnetization", "volume"):
@@ -198,6 +207,22 @@ class MagneticChain:
         if self.length_scale is not None:
             positive("length_scale", self.length_scale)
         object.__setattr__(self, "_arrays", a)
+        try:
+            tm = self.T_m
+            alpha = self.spring_ratio
+        except (OverflowError, ZeroDivisionError):  # L**3 beyond 1e308, T_k underflowing to 0
+            tm, alpha = math.inf, ()
+        if not all(math.isfinite(x) for x in alpha):
+            raise GeoswimError(
+                f"the spring ratios T_m / T_k = kappa / (V h B) of these values are {alpha}, "
+                "not finite: check kappa, volume, magnetization and field_scale"
+            )
+        if not (math.isfinite(tm) and tm > 0):
+            raise GeoswimError(
+                f"the visco-magnetic time T_m = c_t L^3 / (V h B) of these values is {tm:g} s, "
+                "not a positive finite time: check lengths, c_t, volume, magnetization and "
+                "field_scale"
+            )
 
     # -- basic properties -------------------------------------------------------------
     @property

@@ -18,6 +18,7 @@ from typing import TYPE_CHECKING, Any, cast
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from geoswim.core import budget
 from geoswim.core.errors import GeoswimError
 from geoswim.core.jsonio import to_jsonable
 from geoswim.core.results import displacement_fields
@@ -29,12 +30,20 @@ from geoswim.magnetic._compiled.integrate import (
     solve_ivp_reference,
 )
 from geoswim.magnetic.fields import LinearGradientField, UniformField, as_field
-from geoswim.magnetic.model import MagneticChain
+from geoswim.magnetic.model import MagneticChain, NondimChain
 
 if TYPE_CHECKING:
     from geoswim.core.plotting import PlotResult
 
-__all__ = ["MagneticBatch", "MagneticTrajectory", "simulate_magnetic", "simulate_magnetic_batch"]
+__all__ = [
+    "MAX_STEPS",
+    "MagneticBatch",
+    "MagneticTrajectory",
+    "least_steps",
+    "seconds_per_step",
+    "simulate_magnetic",
+    "simulate_magnetic_batch",
+]
 
 Array = NDArray[np.float64]
 #: What the simulators take as a field: a uniform field, a callable ``t -> (Bx, By)`` or a
@@ -42,6 +51,65 @@ Array = NDArray[np.float64]
 FieldLike = UniformField | Callable[..., Any] | Sequence[float]
 COMPILED = ("DP5", "DP8")
 SCIPY = {"scipy-RK45": "RK45", "scipy-DOP853": "DOP853"}
+#: Most steps one compiled integration may attempt before it reports failure.
+MAX_STEPS = 10_000_000
+
+
+def seconds_per_step(n_links: int) -> float:
+    """Rough cost [s] of one adaptive step: 13 stages, each a dense solve of ``N + 2``
+    unknowns (``~(N + 2)^3`` operations at ``~1e9`` per second, at least ``1e-7`` s)."""
+    n = float(n_links) + 2
+    return 13 * max(n**3 * 1e-9, 1e-7)
+
+
+def least_steps(nd: NondimChain, segments: Array, duration: float) -> float:
+    """A lower bound on the steps an explicit Runge-Kutta method takes over ``duration``
+    (in units of ``T_m``) for the dimensionless system of Eq. 4.6-4.8: at least one step per
+    fastest relaxation time ``1 / lambda``, ``lambda = max(|m| |u|_max, alpha_max) /
+    sum(c_n ell^3)`` (the strongest magnetic torque or spring over the rotational drag of the
+    whole chain and its cargo, which bounds that of any one mode of the coupled links; the
+    geometric factor 12 of a rod's rotational drag is left out, so the bound is low; it is
+    meant to catch runs that are stiff by many orders of magnitude), and two steps per period
+    of the
+    fastest forcing (``segments``: the field's table, whose columns 1-4 are its offset and
+    amplitude and 5 and 9 its angular rates)."""
+    seg = np.asarray(segments, dtype=float).reshape(-1, 10)
+    u_max = float(
+        np.max(
+            np.hypot(np.abs(seg[:, 1]) + np.abs(seg[:, 3]), np.abs(seg[:, 2]) + np.abs(seg[:, 4]))
+        )
+    )
+    moment = float(np.max(np.abs(nd.mt) + np.abs(nd.mn)))
+    drag = float(np.sum(nd.cn * nd.ell**3)) + nd.cargo_drag[1]
+    rate = max(moment * u_max, float(np.max(nd.spring_ratio))) / drag
+    forcing = float(np.max(np.abs(seg[:, 5]) + np.abs(seg[:, 9]))) / math.pi
+    return float(duration) * max(rate, forcing)
+
+
+def _check_stiffness(
+    chains: Sequence[MagneticChain], segments: Sequence[Array], t_end: Array
+) -> None:
+    """Refuse, before integrating, runs that no integration can finish: more than
+    :data:`MAX_STEPS` steps (:func:`least_steps`) for one trajectory, or more time than the
+    budget (:func:`geoswim.core.budget.check`) for all of them."""
+    steps = [
+        least_steps(c.nondim(), s, float(t) / c.T_m)
+        for c, s, t in zip(chains, segments, t_end, strict=True)
+    ]
+    worst = int(np.argmax(steps))
+    if not steps[worst] <= MAX_STEPS:
+        c, t = chains[worst], float(t_end[worst])
+        raise GeoswimError(
+            f"simulating {t:.3g} s of a chain with T_m = {c.T_m:.3g} s needs at least "
+            f"{steps[worst]:.2g} integrator steps, more than the {MAX_STEPS:,} an integration "
+            "may take: the chain relaxes far faster than the run lasts (check c_t, kappa, the "
+            "field and field_scale) or simulate a shorter time"
+        )
+    budget.check(
+        f"integrating {len(chains)} magnetic trajectories",
+        seconds=float(sum(steps)) * seconds_per_step(chains[0].n_links),
+        advice="simulate a shorter time or fewer trajectories",
+    )
 
 
 def _link_positions(chain: MagneticChain, q: Array) -> tuple[Array, Array]:
@@ -288,9 +356,11 @@ def simulate_magnetic(
         return MagneticTrajectory(chain, t, chain.to_si_state(Y), u)
     field = as_field(field)
     seg = field.segments(Tm, B)
+    if seg is not None:
+        _check_stiffness([chain], [seg], t[-1:])
     if method in COMPILED and seg is not None:
         Y, status, _ = integrate_batch(
-            nd.packed(), seg, qbar, t / Tm, method=method, rtol=rtol, atol=atol
+            nd.packed(), seg, qbar, t / Tm, method=method, rtol=rtol, atol=atol, max_steps=MAX_STEPS
         )
         if status[0] != 0:
             raise GeoswimError(failure_message(status, "trajectory"))
@@ -383,8 +453,11 @@ def simulate_magnetic_batch(
         if Q0.shape[1] != N + 2:
             raise GeoswimError(f"q0 needs {N} angles or {N + 2} state entries")
         Q0[:, :2] /= Ls[:, None]
+    _check_stiffness(chains, segs, np.broadcast_to(t, (Bn, t.shape[-1]))[:, -1])
     P = np.stack([c.nondim().packed() for c in chains])
-    Y, status, _ = integrate_batch(P, segs, Q0, tb, method=method, rtol=rtol, atol=atol, n_links=N)
+    Y, status, _ = integrate_batch(
+        P, segs, Q0, tb, method=method, rtol=rtol, atol=atol, n_links=N, max_steps=MAX_STEPS
+    )
     if np.any(status != 0):
         raise GeoswimError(failure_message(status))
     Y[..., :2] *= Ls[:, None, None]

@@ -52,6 +52,12 @@ STATUS_MEANINGS = {
 }
 
 
+#: Most cycles one sweep point may simulate (a typo's 1e300 is refused before any work).
+MAX_CYCLES = 1e6
+#: Largest whole-number parameter value (``2**53``: beyond it floats skip integers).
+MAX_INT = 2**53
+
+
 @dataclass(frozen=True)
 class Param:
     """A model parameter: units, default, ``kind`` (``float``, ``int``, ``str``), allowed
@@ -86,7 +92,7 @@ class Param:
             if b is not None
         ]
         if self.kind == "int":
-            parts.append("a whole number")
+            parts.append(f"a whole number <= {MAX_INT:g}")
         return " and ".join(parts) or "finite"
 
     def outside(self, values: ArrayLike) -> Array:
@@ -102,7 +108,7 @@ class Param:
         if self.le is not None:
             bad |= v > self.le
         if self.kind == "int":
-            bad |= v != np.round(v)
+            bad |= (v != np.round(v)) | (v > MAX_INT)
         return bad
 
 
@@ -229,7 +235,9 @@ def _magnetic_model() -> Model:
             "kappa": Param("N m", 0.01, doc="joint spring stiffness", ge=0),
             "c_t": Param("N s m^-2", 0.1, doc="tangential RFT drag per length", gt=0),
             "length": Param("m", 1.0, doc="link length", gt=0),
-            "cycles": Param("1", 20, kind="int", doc="field periods simulated", ge=1),
+            "cycles": Param(
+                "1", 20, kind="int", doc="field periods simulated", ge=1, le=MAX_CYCLES
+            ),
             "transient": Param("1", 0.5, doc="fraction of cycles discarded", ge=0, lt=1),
             "rtol": Param("1", 1e-6, sweepable=False, ge=RTOL_RANGE[0], le=RTOL_RANGE[1]),
             "atol": Param("1", 1e-8, sweepable=False, gt=0, le=ATOL_MAX),
@@ -355,7 +363,7 @@ def _gait_model() -> Model:
             "radius_1": Param("rad", 0.5),
             "radius_2": Param("rad", 0.5),
             "angle": Param("rad", 0.0, doc="ellipse orientation"),
-            "cycles": Param("1", 1.0, sweepable=False, gt=0),
+            "cycles": Param("1", 1.0, sweepable=False, gt=0, le=MAX_CYCLES),
             "steps_per_cycle": Param("1", 100, kind="int", sweepable=False, ge=4),
         },
         outputs={

@@ -56,6 +56,7 @@ from geoswim.core.errors import GeoswimError
 from geoswim.core.extras import missing_extra
 from geoswim.core.files import write_bytes_atomic
 from geoswim.core.procs import end_with_parent
+from geoswim.core.validate import integer
 from geoswim.sweep.models import MODELS, STATUS_MEANINGS
 from geoswim.sweep.spec import SweepSpec, block_shape, spec_differences, spec_from_mapping
 
@@ -78,6 +79,10 @@ __all__ = [
     "open_sweep",
     "run_sweep",
 ]
+
+#: Most worker processes a sweep starts (far beyond any machine's cores; a typo's 1e12 is not
+#: a pool size).
+MAX_WORKERS = 4096
 
 _SPEC_ATTR = "geoswim_sweep_spec"
 _HASH_ATTR = "geoswim_sweep_fingerprint"
@@ -579,8 +584,8 @@ def run_sweep(
         raise GeoswimError(f"spec must be a SweepSpec (see load_spec), got {type(spec).__name__}")
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)):
         raise GeoswimError(f"--workers must be a whole number, got {workers!r}")
-    if workers is not None and workers < 1:
-        raise GeoswimError(f"--workers must be at least 1, got {workers}")
+    if workers is not None:
+        integer("--workers", workers, minimum=1, maximum=MAX_WORKERS)
     if scheduler is not None:
         _check_scheduler(scheduler)
     out = Path(out)
@@ -699,7 +704,12 @@ def _run_dask(
 
     cluster = None
     if scheduler == "local":
-        cluster = LocalCluster(n_workers=workers or 1, threads_per_worker=1, dashboard_address=None)
+        cluster = LocalCluster(
+            n_workers=workers or 1,
+            threads_per_worker=1,
+            dashboard_address=None,
+            preload=["geoswim.sweep._dask_preload"],  # workers end with this process
+        )
         client = Client(cluster)
     else:
         try:

@@ -120,7 +120,14 @@ def det_H(nd: NondimChain, theta: ArrayLike) -> Array:
 def J_matrix(nd: NondimChain, theta: ArrayLike) -> NDArray[Any]:
     """``J = P H^-1`` (Eq. 4.21c), ``(..., 2, 2)``: rows ``x, y``, columns ``theta1, theta2``."""
     P, H = split(nd, theta)
-    return np.swapaxes(np.linalg.solve(np.swapaxes(H, -1, -2), np.swapaxes(P, -1, -2)), -1, -2)
+    try:
+        Ht_inv_Pt = np.linalg.solve(np.swapaxes(H, -1, -2), np.swapaxes(P, -1, -2))
+    except np.linalg.LinAlgError:
+        raise GeoswimError(
+            "J = P H^-1 is undefined on the singular set of H, where theta1 + delta1 - "
+            "(theta2 + delta2) is a multiple of pi: keep the shapes off it"
+        ) from None
+    return np.swapaxes(Ht_inv_Pt, -1, -2)
 
 
 def curl_J(nd: NondimChain, theta: ArrayLike) -> Array:
