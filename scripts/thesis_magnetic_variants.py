@@ -22,7 +22,7 @@ may have done:
 
 The model is integrated by classical RK4 on a fixed phase grid (step <= 1 ms, numba, parallel over
 trajectories); the 'correct' variant is checked against geoswim's DP8
-integrator and its rates against ``geoswim.magnetic.rates`` (tests/test_thesis_variants.py).
+integrator and its rates against ``geoswim.magnetic.state_rates`` (tests/test_thesis_variants.py).
 Displacement over 100 s is ``p(C T) + (100 f - C) d`` once the stroboscopic map has converged
 (``d`` = last cycle's displacement), which is exact on the limit cycle.
 

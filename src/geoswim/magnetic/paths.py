@@ -132,7 +132,7 @@ def swim_circle(
     revolutions: float = 1.0,
 ) -> dict:
     """``u_circle`` (Eq. 4.10) with ``w_slow = w / ratio``: the chain centroid's path over
-    ``revolutions`` slow turns, a least-squares swim_circle fitted to it (radius [L], residual) and
+    ``revolutions`` slow turns, a least-squares circle fitted to it (radius [L], residual) and
     the radius ``v0 / w_slow`` a swimmer following the field instantly would trace."""
     w = 2 * math.pi * frequency
     ws = w / ratio
