@@ -38,7 +38,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from geoswim.core.errors import GeoswimError
-from geoswim.core.messages import short, validate
+from geoswim.core.messages import field_error, short, validate
 from geoswim.core.tomlio import read_toml
 from geoswim.core.validate import suggest
 from geoswim.sweep.models import MODELS
@@ -279,9 +279,20 @@ def spec_differences(old: dict, new: dict, limit: int = 4) -> list[str]:
 
 
 def spec_from_mapping(data: dict, *, source: str = "sweep spec") -> SweepSpec:
-    """Validate a parsed mapping; errors name the source and the field."""
+    """Validate a parsed mapping; errors name the source and the field.  An optional
+    ``kind = "sweep"`` (the key every other configuration file starts with) is accepted and
+    dropped, so it changes neither the spec nor its fingerprint."""
     if not isinstance(data, dict):
         raise GeoswimError(f"{source}: expected a table of sweep settings, got {short(data)}")
+    if "kind" in data:
+        if data["kind"] != "sweep":
+            raise field_error(
+                source,
+                "kind",
+                data["kind"],
+                "a sweep file has kind = 'sweep' or no kind (other kinds are read by geoswim run)",
+            )
+        data = {k: v for k, v in data.items() if k != "kind"}
     return validate(SweepSpec, data, source)
 
 
