@@ -200,9 +200,14 @@ def load_file(path: str | Path, kind: str | None = None) -> tuple[str, Any]:
     source = str(path)
     want = kind
     kind = data.pop("kind", want)
+    sweep_hint = f"a sweep file: run it with geoswim sweep {path.name} --out STORE.zarr"
     if kind is None:
         if "alpha" in data:  # a plain gait file, the format of --gait-file
             kind = "gait"
+        elif "model" in data and "axes" in data:  # the format of geoswim.sweep.load_spec
+            raise field_error(
+                source, "kind", None, f"missing; model and axes make this {sweep_hint}"
+            )
         else:
             raise field_error(
                 source,
@@ -211,14 +216,14 @@ def load_file(path: str | Path, kind: str | None = None) -> tuple[str, Any]:
                 f"missing: add kind = one of "
                 f"{', '.join(repr(k) for k in KINDS)} at the top of the file",
             )
+    if kind == "sweep":
+        raise field_error(source, "kind", kind, f"this is {sweep_hint}")
     if kind not in KINDS:
-        hint = " (sweep files are read by the sweep package)" if kind == "sweep" else ""
         raise field_error(
             source,
             "kind",
             kind,
-            f"must be one of {', '.join(repr(k) for k in KINDS)}"
-            + (hint or suggest(str(kind), KINDS)),
+            f"must be one of {', '.join(repr(k) for k in KINDS)}{suggest(str(kind), KINDS)}",
         )
     if want is not None and kind != want:
         raise field_error(source, "kind", kind, f"a {want} file is needed here (kind = {want!r})")
