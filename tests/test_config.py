@@ -43,7 +43,7 @@ def fails(path, *parts: str) -> str:
 ERRORS = {
     "missing kind": ('preset = "purcell"\n', ["'kind'", "missing", "'swimmer'", "'run'"]),
     "unknown kind": ('kind = "swimer"\n', ["'kind'", "'swimer'", "'swimmer'", "'magnetic'"]),
-    "sweep kind": ('kind = "sweep"\n', ["'kind'", "'sweep'", "sweep package"]),
+    "sweep kind": ('kind = "sweep"\n', ["'kind'", "'sweep'", "geoswim sweep"]),
     "unknown preset": (
         'kind = "swimmer"\npreset = "purcel"\n',
         ["'preset'", "'purcel'", "'purcell'", "'swimmer3d'"],

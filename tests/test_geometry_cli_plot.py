@@ -77,7 +77,7 @@ def test_refusals(capsys):
 
 def test_curvature_and_controllability_files(capsys, tmp_path):
     nc, png = tmp_path / "k.nc", tmp_path / "k.png"
-    code, _, _ = _run(
+    code, out, _ = _run(
         [
             "curvature",
             "purcell",
@@ -94,6 +94,8 @@ def test_curvature_and_controllability_files(capsys, tmp_path):
     )
     assert code == 0
     assert png.stat().st_size > 1000
+    assert str(nc) in out
+    assert str(png) in out  # the message names both files written
     ds = xr.open_dataset(nc)
     assert ds["curvature"].dims == ("alpha1", "alpha2", "component")
     assert ds.attrs["form"] == "curl"

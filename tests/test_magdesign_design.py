@@ -123,14 +123,26 @@ def test_cli_json(tmp_path, capsys):
         )
     assert e.value.code == 0
     out = json.loads(capsys.readouterr().out)
-    assert set(out) == {"displacement_per_cycle", "max_field", "min_det_H"}
+    assert set(out) == {
+        "displacement_per_cycle",
+        "max_field",
+        "min_det_H",
+        "displacement_per_cycle_L",
+        "max_field_T",
+    }
     assert out["displacement_per_cycle"][0] < 0
     assert out["min_det_H"] > 0
     with pytest.raises(SystemExit) as e:
         main(["magnetic", "optimize", "--links", "2", "--json"])
     assert e.value.code == 0
     out = json.loads(capsys.readouterr().out)
-    assert set(out) == {"gamma", "beta", "displacement_per_cycle", "method"}
+    assert set(out) == {
+        "gamma",
+        "beta",
+        "displacement_per_cycle",
+        "method",
+        "displacement_per_cycle_L",
+    }
 
 
 def _write_loop(path, gait):

@@ -152,7 +152,9 @@ def register(app: typer.Typer, magnetic_app: typer.Typer) -> None:
         link_length: float = LINK,
         drag_ratio: float = RATIO,
         drag: str = DRAG,
-        steps_per_cycle: int = typer.Option(100, "--steps-per-cycle"),
+        steps_per_cycle: int = typer.Option(
+            100, "--steps-per-cycle", help="Magnus steps per period"
+        ),
         plot: Path | None = typer.Option(None, "--plot", help="write the trajectory figure"),
         json_out: bool = typer.Option(False, "--json", help="print JSON"),
     ) -> None:

@@ -38,6 +38,7 @@ def register(app: typer.Typer, magnetic_app: typer.Typer) -> None:
         opt = asymptotic_optimum(links, w, eps)
         d = opt.as_dict()
         out = {k: d[k] for k in ("gamma", "beta", "displacement_per_cycle", "method")}
+        out["displacement_per_cycle_L"] = out["displacement_per_cycle"]
         if json_out:
             emit_json(out)
         else:
@@ -59,7 +60,8 @@ def register(app: typer.Typer, magnetic_app: typer.Typer) -> None:
         cycles: int = typer.Option(3, "--cycles", help="Cycles to simulate."),
         json_out: bool = typer.Option(False, "--json", help="Print JSON."),
     ) -> None:
-        """Field u(t) = H^-1(theta_d) theta_d' for a desired loop (Eq. 4.24), simulated."""
+        """Field u(t) = H^-1(theta_d) theta_d' for a desired loop, simulated. This is Eq. 4.24
+        of the thesis."""
         import numpy as np
 
         from geoswim.config import load_config
@@ -77,6 +79,8 @@ def register(app: typer.Typer, magnetic_app: typer.Typer) -> None:
             "max_field": des.max_field,
             "min_det_H": des.min_det_H,
         }
+        out["displacement_per_cycle_L"] = out["displacement_per_cycle"]
+        out["max_field_T"] = out["max_field"]
         if json_out:
             emit_json(out)
         else:

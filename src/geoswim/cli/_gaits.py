@@ -74,7 +74,9 @@ def register(app: typer.Typer, magnetic_app: typer.Typer) -> None:
         link_length: float = LINK,
         drag_ratio: float = RATIO,
         drag: str = DRAG,
-        steps_per_cycle: int = typer.Option(400, "--steps-per-cycle"),
+        steps_per_cycle: int = typer.Option(
+            400, "--steps-per-cycle", help="Magnus steps per period"
+        ),
         json_out: bool = typer.Option(False, "--json", help="print JSON"),
     ) -> None:
         """Net displacement per cycle (body frame at the start), path length under the power

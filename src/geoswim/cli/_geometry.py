@@ -46,7 +46,8 @@ def register(app: typer.Typer, magnetic_app: typer.Typer) -> None:
             from geoswim.kinematic.geometry.plot import plot_curvature
 
             save_figure(plot_curvature(ds), plot, dpi=110)
-        print(f"wrote {out} ({form} curvature of {chain.name} on a {grid} x {grid} grid)")
+        also = f" and {plot}" if plot is not None else ""
+        print(f"wrote {out} ({form} curvature of {chain.name} on a {grid} x {grid} grid){also}")
 
     @app.command("bvi")
     def bvi_cmd(
@@ -95,7 +96,8 @@ def register(app: typer.Typer, magnetic_app: typer.Typer) -> None:
         drag: str = DRAG,
         json_out: bool = typer.Option(False, "--json", help="print JSON"),
     ) -> None:
-        """Smallest singular value of [g1..g6] (Eq. 3.14-3.15) over the shape domain."""
+        """Smallest singular value of the controllability vectors [g1..g6] over the shape
+        domain. The vectors are those of Eq. 3.14-3.15."""
         from geoswim.kinematic.geometry import sigma_min_grid
 
         output_path("--out", out, _NC)

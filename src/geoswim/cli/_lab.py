@@ -41,7 +41,7 @@ def coils_cmd(
         (200.0, 0.0), "--field-gauss", help="wanted centre field (Bx, By) [G]"
     ),
     workspace: float = typer.Option(0.02, "--workspace", help="workspace radius [m]"),
-    json_out: bool = typer.Option(False, "--json"),
+    json_out: bool = typer.Option(False, "--json", help="print JSON"),
 ) -> None:
     """Calibration (T/A), currents for a field, and field uniformity of the coil pairs."""
     if ctx.invoked_subcommand is not None:
@@ -78,7 +78,7 @@ def coils_field_cmd(
     tolerance: float = typer.Option(
         0.01, "--tolerance", help="allowed relative deviation |B - B0| / |B0|"
     ),
-    json_out: bool = typer.Option(False, "--json"),
+    json_out: bool = typer.Option(False, "--json", help="print JSON"),
 ) -> None:
     """One Helmholtz pair: centre field (4/5)^(3/2) mu0 N I / R and the radius of the sphere
     about the centre inside which |B - B0| / |B0| stays below the tolerance."""
@@ -99,7 +99,7 @@ def coils_field_cmd(
 def coils_calibrate_cmd(
     data: Path = typer.Argument(..., help="magnetometer CSV: I_x,I_y[,I_z],B_x,B_y[,B_z]"),
     out: Path | None = typer.Option(None, "--out", help="write the calibration JSON"),
-    json_out: bool = typer.Option(False, "--json"),
+    json_out: bool = typer.Option(False, "--json", help="print JSON"),
 ) -> None:
     """Least-squares fit B = K I + b (gain and background offset) with standard errors."""
     from geoswim.lab.calibration import fit_calibration, read_magnetometer_csv
@@ -113,18 +113,26 @@ def coils_calibrate_cmd(
 
 @coils_app.command("drive")
 def coils_drive_cmd(
-    input_: str = typer.Option("trans", "--input", help="field input: trans or circle"),
+    input_: str = typer.Option(
+        "trans",
+        "--input",
+        help="field input: trans or circle (here w_slow = w / --slow-ratio; 'geoswim magnetic "
+        "--input circle' uses w/200 and a field file's type = 'circle' w/20)",
+    ),
     field_gauss: float = typer.Option(30.0, "--field-gauss", help="amplitude B0 [G]"),
     frequency: float = typer.Option(1.0, "--frequency", help="oscillation frequency [Hz]"),
     slow_ratio: float = typer.Option(
-        10.0, "--slow-ratio", help="circle: w / w_slow (the thesis uses 10 and 100)"
+        10.0,
+        "--slow-ratio",
+        help="circle: w / w_slow (the thesis uses 10 and 100; 'geoswim magnetic --input circle' "
+        "is 200, --input turn and a field file's type = 'circle' 20)",
     ),
     cycles: float = typer.Option(1.0, "--cycles", help="duration in field periods"),
     rate: float = typer.Option(100.0, "--rate", help="samples per second"),
     calibration: Path = typer.Option(..., "--calibration", help="calibration JSON"),
     current_limit: float = typer.Option(10.0, "--current-limit", help="driver limit [A]"),
     out: Path = typer.Option(..., "--out", help="CSV of currents for the drivers"),
-    json_out: bool = typer.Option(False, "--json"),
+    json_out: bool = typer.Option(False, "--json", help="print JSON"),
 ) -> None:
     """Driver currents for u_trans = B0 (1, sin wt) or u_circle = R(w_slow t) u_trans."""
     import numpy as np
@@ -158,7 +166,7 @@ def coils_drive_cmd(
 def magnetiser_cmd(
     ratios: list[float] = typer.Option(..., "--ratio", help="magnetisation ratios, repeatable"),
     gap: float = typer.Option(0.1, "--gap", help="gap between the magnets [m]"),
-    json_out: bool = typer.Option(False, "--json"),
+    json_out: bool = typer.Option(False, "--json", help="print JSON"),
 ) -> None:
     """Heights in the two-magnet magnetiser that give links the wanted magnetisation ratios."""
     from geoswim.lab import Magnetiser
@@ -171,12 +179,14 @@ def magnetiser_cmd(
 
 @lab_app.command("servo")
 def servo_cmd(
-    gait: str | None = typer.Option(None, "--gait"),
-    gait_file: Path | None = typer.Option(None, "--gait-file"),
-    cycles: int = typer.Option(1, "--cycles"),
+    gait: str | None = typer.Option(None, "--gait", help="named gait, e.g. translation"),
+    gait_file: Path | None = typer.Option(
+        None, "--gait-file", help="gait TOML file (a Fourier gait: the servos play sinusoids)"
+    ),
+    cycles: int = typer.Option(1, "--cycles", help="number of gait cycles"),
     rate: float = typer.Option(100.0, "--rate", help="samples per second"),
     out: Path | None = typer.Option(None, "--out", help="CSV of angles and pulses"),
-    json_out: bool = typer.Option(False, "--json"),
+    json_out: bool = typer.Option(False, "--json", help="print JSON"),
 ) -> None:
     """Export a gait of the 3D swimmer robot as servo angles, pulses and sinusoid settings."""
     from geoswim.lab import servo_program
@@ -193,13 +203,16 @@ def servo_cmd(
 @lab_app.command("align")
 def align_cmd(
     tracked: Path = typer.Argument(..., help="Tracker CSV export (t, x, y[, z])"),
-    gait: str = typer.Option("translation", "--gait"),
+    gait: str = typer.Option(
+        "translation", "--gait", help="named gait the robot ran, e.g. translation"
+    ),
     units: str = typer.Option("cm", "--units", help="units of the tracked positions"),
     link_length: float = typer.Option(0.07, "--link-length", help="robot link length [m]"),
     period: float = typer.Option(1.0, "--period", help="gait period on the robot [s]"),
-    json_out: bool = typer.Option(False, "--json"),
+    json_out: bool = typer.Option(False, "--json", help="print JSON"),
 ) -> None:
-    """Rotate and superimpose the simulated path on a tracked one (Fig. 3.12)."""
+    """Rotate and superimpose the simulated path on a tracked one. This is Fig. 3.12 of the
+    thesis."""
     import numpy as np
 
     from geoswim.kinematic.simulate import simulate_gait
@@ -245,7 +258,7 @@ def identify_cmd(
     start: list[str] = typer.Option([], "--start", help="starting value NAME=VALUE, repeatable"),
     bootstrap: int = typer.Option(20, "--bootstrap", help="residual-bootstrap refits"),
     plot: Path | None = typer.Option(None, "--plot", help="figure of the fitted paths"),
-    json_out: bool = typer.Option(False, "--json"),
+    json_out: bool = typer.Option(False, "--json", help="print JSON"),
 ) -> None:
     """Fit model parameters to tracked paths: estimates, 95 % intervals, bootstrap check."""
     from geoswim.config import load_config

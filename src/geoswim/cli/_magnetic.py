@@ -1,6 +1,8 @@
 """``geoswim magnetic simulate | sweep-frequency | limit-cycle`` (thesis Ch. 4).
 
-Lengths are printed in units of the link length ``L`` and speeds in ``L`` per second.
+Lengths are printed in units of the link length ``L`` and speeds in ``L`` per second; the JSON
+gives each such field a twin that names its unit (``displacement_per_cycle`` and
+``displacement_per_cycle_L``, ``average_speed_L_per_s``, ``T_m_s``, ...).
 ``--m`` and ``--theta0`` take one value per link, either as ``--m 0.5 1`` or ``--m 0.5 --m 1``.
 """
 
@@ -91,7 +93,17 @@ LINKS = typer.Option(2, "--links", help="Number of links N.")
 M = typer.Option(..., "--m", help="Tangential magnetisation m_t of each link (N values).")
 KAPPA = typer.Option(0.0, "--kappa", help="Spring stiffness kappa [N m] (0: pinned joints).")
 INPUT = typer.Option(
-    "trans", "--input", help="trans | circle | turn | constant | sin | sin8 (see docs)."
+    "trans",
+    "--input",
+    help="trans | circle | turn | constant | sin | sin8 (docs/magnetic.md, Inputs). circle "
+    "turns the field at w_slow = w/200, turn at w/20 (a field file's type = 'circle' defaults "
+    "to w/20, i.e. turn).",
+)
+PERIODIC_INPUT = typer.Option(
+    "trans",
+    "--input",
+    help="trans | sin | sin8: the periodic inputs, which have a stroboscopic map "
+    "(docs/magnetic.md, Inputs).",
 )
 AMPL = typer.Option(1.0, "--amplitude", help="Field amplitude B0 [T] (also sets T_m).")
 DRAG = typer.Option(0.1, "--drag", help="Tangential drag c_t [N s m^-2] (c_n = 2 c_t).")
@@ -139,6 +151,15 @@ def register(app: typer.Typer, magnetic_app: typer.Typer) -> None:
             "displacement_per_cycle": d,
             "average_speed": float(np.hypot(*d) * frequency),
         }
+        res.update(
+            {
+                "T_m_s": res["T_m"],
+                "final_state_unit": "x, y [L]; theta_1..theta_N [rad]",
+                "displacement_L": res["displacement"],
+                "displacement_per_cycle_L": res["displacement_per_cycle"],
+                "average_speed_L_per_s": res["average_speed"],
+            }
+        )
         if json:
             emit_json(res)
         else:
@@ -161,7 +182,8 @@ def register(app: typer.Typer, magnetic_app: typer.Typer) -> None:
         drag: float = DRAG,
         json: bool = JSON,
     ) -> None:
-        """Frequency sweep of the steady displacement per cycle and speed (Fig. 4.2)."""
+        """Frequency sweep of the steady displacement per cycle and speed. This is Fig. 4.2 of
+        the thesis."""
         import numpy as np
 
         from geoswim.magnetic.analysis import frequency_sweep
@@ -192,6 +214,15 @@ def register(app: typer.Typer, magnetic_app: typer.Typer) -> None:
             "average_speed": ds.average_speed.values,
             "peak_frequency": ds.attrs["peak_frequency"],
         }
+        res.update(
+            {
+                "T_m_s": res["T_m"],
+                "frequency_Hz": res["frequency"],
+                "displacement_per_cycle_L": res["displacement_per_cycle"],
+                "average_speed_L_per_s": res["average_speed"],
+                "peak_frequency_Hz": res["peak_frequency"],
+            }
+        )
         if json:
             emit_json(res)
         else:
@@ -205,7 +236,7 @@ def register(app: typer.Typer, magnetic_app: typer.Typer) -> None:
         links: int = LINKS,
         m: list[float] = M,
         kappa: float = KAPPA,
-        input: str = INPUT,
+        input: str = PERIODIC_INPUT,
         amplitude: float = AMPL,
         frequency: float = typer.Option(..., "--frequency", help="Field frequency [Hz]."),
         theta0: list[float] | None = THETA0,
@@ -232,6 +263,13 @@ def register(app: typer.Typer, magnetic_app: typer.Typer) -> None:
             "displacement_per_cycle": lc.displacement_per_cycle,
             "residual": lc.residual,
         }
+        res.update(
+            {
+                "T_m_s": res["T_m"],
+                "fixed_point_rad": res["fixed_point"],
+                "displacement_per_cycle_L": res["displacement_per_cycle"],
+            }
+        )
         if json:
             emit_json(res)
         else:

@@ -8,6 +8,7 @@ import typer
 
 from geoswim.cli._common import emit_json, finite, output_path, save_figure
 from geoswim.core.errors import GeoswimError
+from geoswim.core.units import unit_suffix
 
 __all__ = ["register"]
 
@@ -44,7 +45,11 @@ def register(app: typer.Typer, magnetic_app: typer.Typer) -> None:
         plot: Path | None = typer.Option(None, "--plot", help="write the 3D trajectory figure"),
         json_out: bool = typer.Option(False, "--json", help="print JSON"),
     ) -> None:
-        """Point-and-shoot the 3D swimmer from the identity to a target position."""
+        """Point-and-shoot the 3D swimmer from the identity to a target position.
+
+        Positions are in body lengths, the reference link's length: the JSON's
+        ``final_position`` and its twin ``final_position_body_lengths``, with
+        ``body_lengths_unit = "link_length"``."""
         import numpy as np
 
         from geoswim.kinematic.planning import default_library, point_and_shoot
@@ -57,6 +62,8 @@ def register(app: typer.Typer, magnetic_app: typer.Typer) -> None:
         if plot is not None:
             save_figure(res.plot(), plot)
         out = res.as_dict()
+        out["final_position_body_lengths"] = out["final_position"]
+        out["body_lengths_unit"] = unit_suffix("link")  # LinkChain.body_length
         if json_out:
             emit_json(out)
         else:
@@ -73,7 +80,13 @@ def register(app: typer.Typer, magnetic_app: typer.Typer) -> None:
             ..., "--target-rotvec", help="target attitude as a world rotation vector [rad]"
         ),
         tolerance: float = typer.Option(1.0, "--tolerance", help="attitude tolerance [deg]"),
-        primitives: str = PRIMITIVES,
+        primitives: str = typer.Option(
+            "thesis",
+            "--primitives",
+            help="'thesis' or 'optimised': the two sets differ only in the translation "
+            "primitive, so this has no effect on reorientation (accepted for symmetry with "
+            "plan3d)",
+        ),
         json_out: bool = typer.Option(False, "--json", help="print JSON"),
     ) -> None:
         """Reorient the 3D swimmer in place from the identity to a target attitude."""
