@@ -134,6 +134,12 @@ def test_cli_simulate_json(capsys):
         "displacement",
         "displacement_per_cycle",
         "average_speed",
+        # the same values in fields that name their unit
+        "T_m_s",
+        "final_state_unit",
+        "displacement_L",
+        "displacement_per_cycle_L",
+        "average_speed_L_per_s",
     }
     assert d["T_m"] == pytest.approx(0.1)
     assert len(d["final_state"]) == 4
@@ -171,6 +177,12 @@ def test_cli_sweep_and_limit_cycle_json(capsys):
         "displacement_per_cycle",
         "average_speed",
         "peak_frequency",
+        # the same values in fields that name their unit
+        "T_m_s",
+        "frequency_Hz",
+        "displacement_per_cycle_L",
+        "average_speed_L_per_s",
+        "peak_frequency_Hz",
     }
     assert len(d["frequency"]) == 4
     code, out, _ = _cli(

@@ -176,7 +176,14 @@ def test_cli(capsys, tmp_path):
     assert code == 0
     assert png.stat().st_size > 0
     d = json.loads(out)
-    assert set(d) == {"plan", "final_position", "final_error_body_lengths", "total_cycles"}
+    assert set(d) == {
+        "plan",
+        "final_position",
+        "final_error_body_lengths",
+        "total_cycles",
+        "final_position_body_lengths",
+        "body_lengths_unit",
+    }
     assert np.linalg.norm(np.array(d["final_position"]) - [3, 0, 1]) == pytest.approx(
         d["final_error_body_lengths"]
     )
