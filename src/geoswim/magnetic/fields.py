@@ -18,6 +18,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -45,7 +46,7 @@ Array = NDArray[np.float64]
 def _vec2(name: str, v: ArrayLike) -> tuple[float, float]:
     a = np.asarray(v, dtype=float).reshape(-1)
     if a.size != 2 or not np.all(np.isfinite(a)):
-        raise GeoswimError(f"{name} must be two finite numbers (x, y), got {v}")
+        raise GeoswimError(f"{name} must be two finite numbers (x, y), got {v!s}")
     return float(a[0]), float(a[1])
 
 
@@ -149,7 +150,10 @@ def sinusoid(
 ) -> Harmonic:
     """``offset + amplitude * sin(2 pi f t + phase)`` per component."""
     return Harmonic(
-        offset=tuple(offset), amplitude=tuple(amplitude), frequency=frequency, phase=tuple(phase)
+        offset=_vec2("field offset", offset),
+        amplitude=_vec2("field amplitude", amplitude),
+        frequency=frequency,
+        phase=_vec2("field phase", phase),
     )
 
 
@@ -261,6 +265,7 @@ class FunctionField(UniformField):
 
     def __call__(self, t: ArrayLike) -> Array:
         t = np.asarray(t, dtype=float)
+        u: Array | None
         try:
             u = np.asarray(self.fn(t), dtype=float)
             if u.shape != (*t.shape, 2):
@@ -320,7 +325,7 @@ class LinearGradientField:
         return np.broadcast_to(np.asarray(self.gradient_matrix), (*x.shape[:-1], 2, 2))
 
 
-def as_field(u: UniformField | Callable | Sequence[float]) -> UniformField:
+def as_field(u: UniformField | Callable[..., Any] | Sequence[float]) -> UniformField:
     """Coerce a field, a callable or a constant pair to a :class:`UniformField`."""
     if isinstance(u, UniformField):
         return u
