@@ -32,14 +32,17 @@ _PUBLISHED = (
 )
 _BEYOND = "beyond the thesis: it gives no value to compare with"
 
-OBJECTIVES = ("displacement", "efficiency", "pure translation")
-COLOURS = ("k", "tab:green", "tab:purple")
+OBJECTIVES = ("displacement", "efficiency")
+COLOURS = ("k", "tab:green")
 
 
 def compute_purcell(quick: bool) -> xr.Dataset:
-    """Purcell's swimmer (three links of 1/3, c_n = 2 c_t): the Fourier gaits of most
-    displacement, best efficiency and most pure translation, their net motion per cycle (in
-    total lengths), efficiency, path length and optimiser effort, over its curvature map."""
+    """Purcell's swimmer (three links of 1/3, c_n = 2 c_t): the Fourier gaits of most x
+    displacement and of best x efficiency, both translating (net rotation <= 1e-3 rad per
+    cycle, the optimiser's default: a rotating gait's one-cycle chord depends on where the
+    cycle starts), their net motion per cycle (total lengths, in the body frame at the start
+    and in the mean body frame the objective uses), efficiency, path length and optimiser
+    effort, over its curvature map."""
     from geoswim.kinematic.geometry.curvature import curvature_grid
 
     chain = purcell(1 / 3)
@@ -49,7 +52,6 @@ def compute_purcell(quick: bool) -> xr.Dataset:
     runs = [
         optimize_gait(chain, objective="displacement", length_unit="total", **kw),
         optimize_gait(chain, objective="efficiency", length_unit="total", **kw),
-        optimize_gait(chain, max_rotation=1e-3, length_unit="total", **kw),
     ]
     ds = curvature_grid(chain, 15 if quick else 61)
     gaits = [cast(FourierGait, r.gait) for r in runs]
@@ -59,6 +61,16 @@ def compute_purcell(quick: bool) -> xr.Dataset:
                 ("objective", "motion"),
                 np.stack([np.asarray(r.evaluation.displacement_per_cycle) for r in runs]),
                 {"units": "total length (x, y), rad (theta)"},
+            ),
+            displacement_mean_frame_total_length=(
+                ("objective", "motion"),
+                np.stack([np.asarray(r.displacement_mean_frame) for r in runs]),
+                {"units": "total length (x, y), rad (theta)"},
+            ),
+            objective_value=(
+                ("objective",),
+                [r.value for r in runs],
+                {"units": "total length (displacement), total length / sqrt(J s) (efficiency)"},
             ),
             efficiency_total_length=(
                 ("objective",),
@@ -129,30 +141,34 @@ def verdict_purcell(ds: xr.Dataset) -> ItemResult:
         s = ds.sel(objective=o)
         data[o] = {
             "displacement_per_cycle_total_length": s.displacement_per_cycle_total_length.values,
+            "displacement_mean_frame_total_length": (s.displacement_mean_frame_total_length.values),
+            "objective_value": float(s.objective_value),
             "efficiency_total_length": float(s.efficiency_total_length),
             "path_length": float(s.path_length),
             "n_simulations": int(s.n_simulations),
             "n_gradients": int(s.n_gradients),
             "seconds": float(s.seconds),
         }
-    d, e, p = (data[k] for k in OBJECTIVES)
+    d, e = (data[k] for k in OBJECTIVES)
     return ItemResult(
         thesis="(beyond the thesis) the thesis designs gaits by hand on the curvature maps",
         geoswim=(
             "Purcell, three links of 1/3, c_n = 2 c_t, total length 1, Fourier order "
-            f"{ds.attrs['order']}, {ds.attrs['starts']} seeded starts: most x-displacement per "
-            f"cycle {d['displacement_per_cycle_total_length'][0]:.4f} (rotating "
-            f"{d['displacement_per_cycle_total_length'][2]:.3f} rad per cycle); best efficiency "
-            f"{e['efficiency_total_length']:.4f} per sqrt(J s) (displacement "
-            f"{e['displacement_per_cycle_total_length'][0]:.4f}); pure translation (rotation "
-            f"<= 1e-3 rad): {p['displacement_per_cycle_total_length'][0]:.4f} per cycle"
+            f"{ds.attrs['order']}, {ds.attrs['starts']} seeded starts, net rotation <= 1e-3 "
+            "rad per cycle: most x-displacement per cycle "
+            f"{d['objective_value']:.4f} total lengths in the mean body frame (rotation "
+            f"{d['displacement_mean_frame_total_length'][2]:.1e} rad); best efficiency "
+            f"{e['objective_value']:.4f} total lengths per sqrt(J s) (displacement "
+            f"{e['displacement_mean_frame_total_length'][0]:.4f} per cycle)"
         ),
         verdict="unchecked",
         check=_BEYOND,
         difference="no thesis value: the section goes beyond the thesis",
         explanation=(
             "Exact gradients (chain rule through the connection, discrete Magnus tangent), "
-            "sampled shape-validity and once-around constraints, SLSQP. " + _PUBLISHED
+            "sampled shape-validity, winding-once and bounded-rotation constraints, SLSQP; "
+            "displacement measured in the mean body frame, so it does not depend on where the "
+            "cycle starts. " + _PUBLISHED
         ),
         data=data,
     )
