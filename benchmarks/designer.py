@@ -10,6 +10,10 @@
 * simulated result for the 3D swimmer at 200 cycles: ``/api/simulate`` round trip;
 * the framework's own overhead: round trip of ``/api/health`` (no computation).
 
+Beside each wall-clock time the CPU time the server process spent on that step (user +
+system, all its threads, from ``/proc/PID/stat``) is recorded: on a loaded machine the wall
+clock includes waiting for a core, the CPU time does not.
+
 Targets: page ready <= 3 s, prediction <= 100 ms, 200-cycle 3D simulation <= 1 s.  The load
 average of the machine is printed with the numbers; compare runs only at similar load.
 """
@@ -49,6 +53,15 @@ def _post(url: str, body: dict) -> tuple[float, dict]:
     return time.perf_counter() - t0, out
 
 
+_TICK = os.sysconf("SC_CLK_TCK")
+
+
+def _cpu(pid: int) -> float:
+    """User + system CPU seconds of process ``pid`` so far (all its threads)."""
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / _TICK
+
+
 def _stats(xs: list[float]) -> dict:
     xs = sorted(xs)
     return {
@@ -81,15 +94,24 @@ def main() -> None:
         line = proc.stdout.readline().decode()
         url = re.search(r"http://127\.0\.0\.1:\d+/", line).group(0)
         out["url_printed_s"] = time.perf_counter() - t_start
+        out["url_printed_cpu_s"] = _cpu(proc.pid)
         page = browser.new_page(viewport={"width": 1280, "height": 900})
         page.goto(url)
         page.wait_for_selector("body[data-ready='true']", state="attached", timeout=120_000)
         out["page_ready_s"] = time.perf_counter() - t_start
+        out["page_ready_cpu_s"] = _cpu(proc.pid)
         page.wait_for_selector("body[data-sim-seq]", state="attached", timeout=120_000)
         out["first_simulation_shown_s"] = time.perf_counter() - t_start
+        out["first_simulation_shown_cpu_s"] = _cpu(proc.pid)
         page.wait_for_selector("body[data-idle='true']", state="attached", timeout=120_000)
+        # the background warm-up of the kernels the page has not asked for yet
+        while not json.loads(urllib.request.urlopen(url + "api/health", timeout=30).read())["warm"]:
+            time.sleep(0.1)
+        out["warm_s"] = time.perf_counter() - t_start
+        out["warm_cpu_s"] = _cpu(proc.pid)
 
         trips, server, estimates = [], [], []
+        c0 = _cpu(proc.pid)
         for k in range(args.repeats):
             page.fill("#el-r1", f"{0.5 + 0.01 * k:.2f}")
             estimates.append(float(page.get_attribute("body", "data-estimate-ms")) / 1e3)
@@ -97,21 +119,27 @@ def main() -> None:
             trips.append(float(page.get_attribute("body", "data-predict-ms")) / 1e3)
         out["prediction_estimate_on_page"] = _stats(estimates)
         out["prediction_exact_page_round_trip"] = _stats(trips)
+        out["prediction_page_edit_server_cpu_ms"] = 1e3 * (_cpu(proc.pid) - c0) / args.repeats
 
         sw = {"toml": compute.SWIMMER_PRESETS["swimmer3d"], "name": "swimmer3d.toml"}
         gait = {"kind": "ellipse", "center": [4.2, 1.1], "radii": [0.7, -0.7], "angle": 1.5708}
+        c0 = _cpu(proc.pid)
         for _ in range(args.repeats):
             _, r = _post(url + "api/predict", {"swimmer": sw, "gait": gait})
             server.append(r["seconds"])
         out["prediction_server_compute"] = _stats(server)
+        out["prediction_server_cpu_ms"] = 1e3 * (_cpu(proc.pid) - c0) / args.repeats
 
         sims, sim_compute = [], []
-        for _ in range(max(3, args.repeats // 4)):
+        n_sim = max(3, args.repeats // 4)
+        c0 = _cpu(proc.pid)
+        for _ in range(n_sim):
             dt, r = _post(url + "api/simulate", {"swimmer": sw, "gait": gait, "cycles": 200})
             sims.append(dt)
             sim_compute.append(r["seconds"])
         out["simulate_3d_200_cycles_round_trip"] = _stats(sims)
         out["simulate_3d_200_cycles_server_compute"] = _stats(sim_compute)
+        out["simulate_3d_200_cycles_server_cpu_ms"] = 1e3 * (_cpu(proc.pid) - c0) / n_sim
 
         health = []
         for _ in range(5 * args.repeats):

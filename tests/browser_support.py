@@ -53,6 +53,21 @@ def launch_browser():
     return pw, browser
 
 
+def horizontal_overflow(page) -> tuple[int, int]:
+    """``(scroll width, window width)`` of the open page's document [px]: the page scrolls
+    sideways when the first exceeds the second."""
+    width, client = page.evaluate(
+        "() => [document.documentElement.scrollWidth, document.documentElement.clientWidth]"
+    )
+    return int(width), int(client)
+
+
+def assert_no_horizontal_overflow(page) -> None:
+    """The open page fits its window: no sideways scrolling."""
+    width, client = horizontal_overflow(page)
+    assert width <= client, f"page is {width} px wide in a {client} px window"
+
+
 def geoswim_command() -> list[str]:
     script = Path(sys.executable).with_name("geoswim")
     if script.exists():

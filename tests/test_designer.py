@@ -33,6 +33,12 @@ PURCELL = {"toml": compute.SWIMMER_PRESETS["purcell"], "name": "purcell.toml"}
 ELLIPSE = {"kind": "ellipse", "center": [4.0, 0.9], "radii": [0.6, -0.5], "angle": 0.4}
 
 
+@pytest.fixture(autouse=True)
+def _private_cache(tmp_path_factory, monkeypatch):
+    """The maps' disk cache in a folder of this test session, not the user's."""
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path_factory.getbasetemp() / "cache"))
+
+
 # -- gaits --------------------------------------------------------------------------------
 
 
@@ -163,6 +169,47 @@ def test_maps_and_prediction_for_any_number_of_joints():
     np.testing.assert_allclose(p4["bvi"]["lie"], bvi.bvi_lie, rtol=0, atol=1e-7 * scale)
     s4 = compute.simulate({"swimmer": four, "gait": gait, "cycles": 2})
     assert len(s4["per_cycle"]) == 3
+
+
+def test_maps_disk_cache_returns_the_computed_map_and_recovers_from_damage(monkeypatch, tmp_path):
+    from geoswim.designer import cache
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    compute._maps.cache_clear()
+    req = {"swimmer": PURCELL, "grid": 13}
+    first = compute.kinematic_maps_encoded(req)
+    (stored,) = cache.cache_dir().glob("map-*.json")
+    assert stored.read_bytes() == first.body
+    computed = json.loads(first.body)
+    chain = purcell()
+    ref = compute._compute_maps(chain, (0, 1), 13)
+    np.testing.assert_allclose(
+        np.array(computed["lie"], float), ref["lie"], rtol=0, atol=0, equal_nan=True
+    )
+    compute._maps.cache_clear()
+    assert compute.kinematic_maps_encoded(req).body == first.body  # read from the disk
+    stored.write_bytes(b'{"lie": [')  # damaged: computed again and rewritten
+    compute._maps.cache_clear()
+    again = compute.kinematic_maps_encoded(req).body
+    assert stored.read_bytes() == again
+    del computed["seconds"]
+    assert {k: v for k, v in json.loads(again).items() if k != "seconds"} == computed
+    # another swimmer text is another key
+    other = {"toml": PURCELL["toml"].replace("2.0", "3.0"), "name": "purcell.toml"}
+    compute._maps.cache_clear()
+    compute.kinematic_maps_encoded({"swimmer": other, "grid": 13})
+    assert len(list(cache.cache_dir().glob("map-*.json"))) == 2
+
+
+def test_answers_encode_nan_as_null_and_arrays_exactly():
+    from geoswim.designer.cache import to_json
+
+    a = np.array([[0.1, np.nan], [1 / 3, -np.inf]])
+    assert json.loads(to_json({"a": a, "b": np.arange(3), "c": (np.float64(2.5),)})) == {
+        "a": [[0.1, None], [1 / 3, None]],
+        "b": [0, 1, 2],
+        "c": [2.5],
+    }
 
 
 # -- files --------------------------------------------------------------------------------

@@ -9,12 +9,15 @@ import json
 import os
 import shutil
 import subprocess
+import tomllib
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from browser_support import Server, geoswim_command, launch_browser
+from browser_support import Server, assert_no_horizontal_overflow, geoswim_command, launch_browser
+from geoswim.config import load_config
+from geoswim.designer.files import to_toml
 from geoswim.gaits import load_gait
 from geoswim.kinematic.bodies import purcell, swimmer3d
 from geoswim.kinematic.geometry import body_velocity_integrals
@@ -232,6 +235,102 @@ def test_magnetic_mode(page, tmp_path):
     pg.click("#mag-sweep")
     pg.wait_for_selector("#mag-sweep-plot[data-peak]", state="attached", timeout=120_000)
     shot(pg, tmp_path, "designer-magnetic")
+
+
+def test_magnetic_custom_fourier_field(page, tmp_path):
+    from geoswim.magnetic.fields import Fourier
+    from geoswim.magnetic.simulate import simulate_magnetic
+
+    pg = page
+    pg.click("#tab-magnetic")
+    wait_idle(pg, "mag-idle")
+    pg.select_option("#field-type", "fourier")
+    pg.fill("#ff-order", "2")
+    pg.dispatch_event("#ff-order", "change")
+    typed = {"offset-0": "0.8", "sin-1-0": "1.2", "cos-1-1": "0.4", "sin-0-1": "-0.3"}
+    for name, value in typed.items():
+        pg.fill(f"#ff-table input[name='ff-{name}']", value)
+    pg.fill("#field-frequency", "5")
+    pg.fill("#mag-cycles", "8")
+    wait_idle(pg, "mag-idle")
+    cells = pg.query_selector_all("#mag-table tr[data-kind='total'] td[data-value]")
+    shown_total = np.array([float(c.get_attribute("data-value")) for c in cells])
+    run_file = download(pg, "#export-magrun", tmp_path)
+    download(pg, "#export-magnetic", tmp_path)
+    field_file = download(pg, "#export-field", tmp_path)
+
+    # the library's simulation of the field typed in, built here from the typed numbers
+    chain = load_config(tmp_path / "magnetic.toml")
+    fourier = Fourier((0.8, 0.0), ((0.0, 0.0), (0.0, 0.4)), ((0.0, -0.3), (1.2, 0.0)), 5.0)
+    u = load_config(field_file)
+    t = np.linspace(0.0, 8 / 5.0, 8 * 40 + 1)
+    np.testing.assert_allclose(u(t), fourier(t), rtol=0, atol=1e-15)
+    traj = simulate_magnetic(chain, fourier, t)
+    np.testing.assert_allclose(
+        shown_total, (traj.head[-1] - traj.head[0]) / chain.L, rtol=1e-9, atol=1e-12
+    )
+    # the exported files run unchanged: the run file, and a run naming the field file
+    run = geoswim("run", run_file.name, cwd=tmp_path)
+    np.testing.assert_allclose(shown_total, run["displacement"], rtol=1e-9, atol=1e-12)
+    own = tmp_path / "own_run.toml"
+    own.write_text(
+        'kind = "run"\nmagnetic = "magnetic.toml"\nfield = "field.toml"\n'
+        f"duration = {8 / 5.0!r}\nsamples = {8 * 40 + 1}\n"
+    )
+    run = geoswim("run", own.name, cwd=tmp_path)
+    np.testing.assert_allclose(shown_total, run["displacement"], rtol=1e-9, atol=1e-12)
+    shot(pg, tmp_path, "designer-fourier-field")
+
+    # a coefficient that is not a number gets the command line's message for that file
+    pg.fill("#ff-table input[name='ff-cos-0-0']", "abc")
+    pg.wait_for_selector("#error:not([hidden])", timeout=60_000)
+    data = tomllib.loads(field_file.read_text())
+    data["cos"][0][0] = "abc"
+    field_file.write_text(to_toml(data))
+    res = subprocess.run(
+        [*geoswim_command(), "run", own.name],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        check=False,
+    )
+    assert res.returncode == 2
+    assert res.stderr.strip() == "geoswim: error: " + pg.inner_text("#error").strip()
+
+
+@pytest.mark.parametrize("width", [390, 1280])
+def test_designer_fits_the_window(browser, server, tmp_path, width):
+    """No sideways scrolling in either mode, every plot inside the window and drawn at its
+    box's width; on a phone the controls come first, above the maps."""
+    ctx = browser.new_context(viewport={"width": width, "height": 900})
+    pg = ctx.new_page()
+    errors: list[str] = []
+    pg.on("pageerror", lambda e: errors.append(str(e)))
+    pg.goto(server.url)
+    pg.wait_for_selector("body[data-ready='true']", state="attached", timeout=120_000)
+    wait_idle(pg)
+
+    def check(plots: list[str]) -> None:
+        assert_no_horizontal_overflow(pg)
+        for sel in plots:
+            box = pg.locator(sel).bounding_box()
+            assert box["x"] >= 0
+            assert box["x"] + box["width"] <= width
+            drawn = pg.eval_on_selector(
+                f"{sel} .main-svg", "(e) => e.getBoundingClientRect().width"
+            )
+            assert drawn == pytest.approx(box["width"] - 2, abs=3)  # inside its 1 px border
+
+    check(["#map", "#trajectory"])
+    if width < 600:
+        controls = pg.locator("#kinematic .controls").bounding_box()
+        assert controls["y"] + controls["height"] <= pg.locator("#map").bounding_box()["y"]
+        shot(pg, tmp_path, "designer-phone")
+    pg.click("#tab-magnetic")
+    wait_idle(pg, "mag-idle")
+    check(["#mag-trajectory"])
+    ctx.close()
+    assert not errors, errors
 
 
 def test_optimise_from_the_page_and_cancel(page, tmp_path):

@@ -16,6 +16,7 @@ import numpy as np
 from geoswim.config.schema import (
     CircleField,
     ConstantField,
+    FourierField,
     HarmonicField,
     MagneticSpec,
     Method,
@@ -237,6 +238,29 @@ def build_field(spec: Any, source: str, prefix: tuple) -> Any:
             spec.phase,
             spec.rotation,
             spec.rotation_rate,
+        )
+    if isinstance(spec, FourierField):
+        for k, (c, s) in enumerate(zip(spec.cos, spec.sin, strict=True)):
+            if len(c) != len(s):
+                raise field_error(
+                    source,
+                    _join(prefix, "sin"),
+                    spec.sin,
+                    f"row {k + 1} has {len(s)} harmonics; cos row {k + 1} has {len(c)}: give "
+                    "both the same number",
+                )
+        if len(spec.cos[0]) != len(spec.cos[1]):
+            raise field_error(
+                source,
+                _join(prefix, "cos"),
+                spec.cos,
+                "the x and y rows need the same number of harmonics (pad with zeros)",
+            )
+        return F.Fourier(
+            tuple(spec.offset),
+            (tuple(spec.cos[0]), tuple(spec.cos[1])),
+            (tuple(spec.sin[0]), tuple(spec.sin[1])),
+            spec.frequency,
         )
     if isinstance(spec, TransField):
         return F.u_trans(spec.B0, spec.frequency)

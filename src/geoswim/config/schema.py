@@ -143,6 +143,25 @@ class HarmonicField(_Strict):
     rotation_rate: float = 0.0
 
 
+#: Most harmonics a ``fourier`` field may have.
+MAX_FIELD_HARMONICS = 32
+_Coefficients = Annotated[
+    list[Annotated[list[float], Field(min_length=1, max_length=MAX_FIELD_HARMONICS)]],
+    Field(min_length=2, max_length=2),
+]
+
+
+class FourierField(_Strict):
+    """``u_c = offset_c + sum_k (cos[c][k-1] cos(2 pi k f t) + sin[c][k-1] sin(2 pi k f t))``,
+    ``c = x, y`` (rows of ``cos`` and ``sin``): a periodic input of period ``1 / f``."""
+
+    type: Literal["fourier"]
+    frequency: Positive
+    offset: Vec2 = Field(default_factory=lambda: [0.0, 0.0])
+    cos: _Coefficients
+    sin: _Coefficients
+
+
 class TransField(_Strict):
     """``u_trans = B0 (1, sin 2 pi f t)`` (thesis Sec. 4.3.1)."""
 
@@ -181,6 +200,7 @@ FieldSpec = Annotated[
     ConstantField
     | SinusoidField
     | HarmonicField
+    | FourierField
     | TransField
     | CircleField
     | RotatedField

@@ -5,16 +5,20 @@ the ``plotly`` package's own copy: nothing is fetched from the internet, and the
 Content-Security-Policy lets the page talk to this server only.  Requests are JSON bodies of
 at most :data:`MAX_BODY_BYTES`; they are parsed as data and handed to
 :mod:`geoswim.designer.compute` (in a worker thread, so the server stays responsive), never
-executed or evaluated.  A :class:`~geoswim.core.errors.GeoswimError` becomes a 400 answer
+executed or evaluated.
+
+The page's files are served at once; the computing modules (NumPy, the library) are imported
+by a background thread started with the application, while the browser loads the page and
+plotly.js, and the first API request waits for them (:class:`Backend`).  A
+:class:`~geoswim.core.errors.GeoswimError` becomes a 400 answer
 ``{"error": MESSAGE}``, the one-line message the command line prints.
 """
 
 from __future__ import annotations
 
-import contextlib
+import importlib.util
 import json
 import threading
-from collections.abc import AsyncIterator, Callable
 from pathlib import Path
 from typing import Any
 
@@ -26,10 +30,8 @@ from starlette.routing import Mount, Route
 from starlette.staticfiles import StaticFiles
 
 from geoswim.core.errors import GeoswimError
-from geoswim.core.jsonio import to_jsonable
-from geoswim.designer import compute, jobs
 
-__all__ = ["MAX_BODY_BYTES", "STATIC", "create_app", "plotly_js", "warm_up"]
+__all__ = ["MAX_BODY_BYTES", "STATIC", "Backend", "create_app", "plotly_js"]
 
 #: Largest request body accepted (an uploaded TOML file travels inside one).
 MAX_BODY_BYTES = 256 * 1024
@@ -45,18 +47,22 @@ _CSP = (
 
 
 def plotly_js() -> Path:
-    """The minified plotly.js bundled in the ``plotly`` Python package."""
-    import plotly
-
-    path = Path(plotly.__file__).with_name("package_data") / "plotly.min.js"
+    """The minified plotly.js bundled in the ``plotly`` Python package (found without
+    importing the package)."""
+    spec = importlib.util.find_spec("plotly")
+    places = list(spec.submodule_search_locations or []) if spec else []
+    if not places:
+        raise GeoswimError("the plotly package is not installed: pip install geoswim[designer]")
+    path = Path(places[0]) / "package_data" / "plotly.min.js"
     if not path.is_file():
         raise GeoswimError(f"the plotly package has no plotly.min.js at {path}: reinstall plotly")
     return path
 
 
 def _json(obj: Any, status: int = 200) -> Response:
-    body = json.dumps(to_jsonable(obj), allow_nan=False, separators=(",", ":"))
-    return Response(body, status_code=status, media_type="application/json")
+    from geoswim.designer.cache import to_json
+
+    return Response(to_json(obj), status_code=status, media_type="application/json")
 
 
 async def _body(request: Request) -> dict:
@@ -74,11 +80,71 @@ async def _body(request: Request) -> dict:
     return data
 
 
-def _endpoint(fn: Callable[[dict], Any]):
+class Backend:
+    """The computing side of the server: :mod:`geoswim.designer.compute` and the optimisation
+    jobs, imported once (by :meth:`start`'s thread, or by the first request that needs them);
+    with ``warm``, the first page's answers are then computed once, so that the kernels they
+    use are compiled (cached on disk after the first time) and the first map is in memory."""
+
+    def __init__(self, warm: bool = True) -> None:
+        self.warm = warm
+        self.warmed = threading.Event()
+        self._lock = threading.Lock()
+        self._modules: tuple[Any, Any] | None = None
+
+    def _load(self) -> tuple[Any, Any]:
+        with self._lock:
+            if self._modules is None:
+                from geoswim.designer import compute, jobs
+
+                self._modules = (compute, jobs.Jobs())
+            return self._modules
+
+    @property
+    def compute(self) -> Any:
+        """The :mod:`geoswim.designer.compute` module."""
+        return self._load()[0]
+
+    @property
+    def jobs(self) -> Any:
+        """The server's :class:`geoswim.designer.jobs.Jobs`."""
+        return self._load()[1]
+
+    def start(self) -> None:
+        """Import (and, with ``warm``, warm up) in a background thread."""
+        threading.Thread(target=self._warm_up, name="geoswim-warm-up", daemon=True).start()
+
+    def _warm_up(self) -> None:
+        try:
+            compute = self.compute
+            if not self.warm:
+                return
+            swimmer = {"toml": compute.SWIMMER_PRESETS["swimmer3d"], "name": "swimmer3d.toml"}
+            req = {"swimmer": swimmer, "gait": compute.presets()["gaits"]["translation"]}
+            compute.kinematic_maps_encoded(req)  # the page's first map
+            compute.predict(req)
+            compute.simulate({**req, "cycles": 1})
+            compute.magnetic_simulate(
+                {
+                    "magnetic": compute.MAGNETIC_PRESETS["two-link"],
+                    "field": {"type": "trans", "B0": 1.0, "frequency": 7.6},
+                    "cycles": 1,
+                }
+            )
+        finally:
+            self.warmed.set()
+
+
+def _endpoint(backend: Backend, name: str):
+    """A POST handler answering ``compute.NAME(request JSON)``, computed in a worker thread."""
+
+    def call(data: dict) -> Any:
+        return getattr(backend.compute, name)(data)
+
     async def handler(request: Request) -> Response:
         try:
             data = await _body(request)
-            return _json(await run_in_threadpool(fn, data))
+            return _json(await run_in_threadpool(call, data))
         except GeoswimError as err:
             return _json({"error": str(err)}, 400)
 
@@ -91,41 +157,6 @@ async def _index(request: Request) -> Response:
 
 async def _plotly(request: Request) -> Response:
     return FileResponse(plotly_js(), media_type="text/javascript")
-
-
-async def _presets(request: Request) -> Response:
-    return _json(compute.presets())
-
-
-async def _health(request: Request) -> Response:
-    return _json({"ok": True, "warm": _WARM.is_set()})
-
-
-_WARM = threading.Event()
-
-
-def warm_up() -> None:
-    """Compute the first page's maps (kept in memory) and compile the numba kernels the page
-    uses (cached on disk after the first time) by one tiny run of each, so the first answers
-    the user asks for are fast."""
-    try:
-        req = {
-            "swimmer": {"toml": compute.SWIMMER_PRESETS["swimmer3d"], "name": "swimmer3d.toml"},
-            "gait": compute.presets()["gaits"]["translation"],
-            "cycles": 1,
-        }
-        compute.kinematic_maps(req)  # the page's first map, cached
-        compute.predict(req)
-        compute.simulate(req)
-        compute.magnetic_simulate(
-            {
-                "magnetic": compute.MAGNETIC_PRESETS["two-link"],
-                "field": {"type": "trans", "B0": 1.0, "frequency": 7.6},
-                "cycles": 1,
-            }
-        )
-    finally:
-        _WARM.set()
 
 
 class _Headers:
@@ -154,25 +185,25 @@ class _Headers:
         await self.app(scope, receive, send_with_headers)
 
 
-def _job_routes(runner: jobs.Jobs) -> list[Route]:
+def _job_routes(backend: Backend) -> list[Route]:
     """Start, poll and cancel gait optimisations."""
 
     async def start(request: Request) -> Response:
         try:
             data = await _body(request)
-            return _json({"job": await run_in_threadpool(runner.start, data)})
+            return _json({"job": await run_in_threadpool(lambda: backend.jobs.start(data))})
         except GeoswimError as err:
             return _json({"error": str(err)}, 400)
 
     async def status(request: Request) -> Response:
         try:
-            return _json(runner.status(request.path_params["job"]))
+            return _json(backend.jobs.status(request.path_params["job"]))
         except GeoswimError as err:
             return _json({"error": str(err)}, 404)
 
     async def cancel(request: Request) -> Response:
         try:
-            return _json(runner.cancel(request.path_params["job"]))
+            return _json(backend.jobs.cancel(request.path_params["job"]))
         except GeoswimError as err:
             return _json({"error": str(err)}, 404)
 
@@ -183,35 +214,41 @@ def _job_routes(runner: jobs.Jobs) -> list[Route]:
     ]
 
 
-def create_app(*, warm: bool = True) -> Starlette:
-    """The Starlette application (``warm``: compile the kernels in the background at start)."""
+#: The JSON API: path and the :mod:`geoswim.designer.compute` function answering it.
+_POST = (
+    ("/api/maps", "kinematic_maps_encoded"),
+    ("/api/predict", "predict"),
+    ("/api/simulate", "simulate"),
+    ("/api/export", "export_files"),
+    ("/api/import", "import_file"),
+    ("/api/magnetic/simulate", "magnetic_simulate"),
+    ("/api/magnetic/limit-cycle", "magnetic_limit_cycle"),
+    ("/api/magnetic/sweep", "magnetic_sweep"),
+)
 
-    @contextlib.asynccontextmanager
-    async def lifespan(app: Starlette) -> AsyncIterator[None]:
-        if warm:
-            threading.Thread(target=warm_up, name="geoswim-warm-up", daemon=True).start()
-        else:
-            _WARM.set()
-        yield
+
+def create_app(*, warm: bool = True) -> Starlette:
+    """The Starlette application.  Its :class:`Backend` starts importing at once (``warm``:
+    and then computes the first page's answers, compiling the kernels they use)."""
+    backend = Backend(warm)
+    backend.start()
+
+    async def presets(request: Request) -> Response:
+        compute = await run_in_threadpool(lambda: backend.compute)
+        return _json(compute.presets())
+
+    async def health(request: Request) -> Response:
+        return _json({"ok": True, "warm": backend.warmed.is_set()})
 
     routes = [
         Route("/", _index),
         Route("/static/plotly.min.js", _plotly),
         Mount("/static", StaticFiles(directory=STATIC), name="static"),
-        Route("/api/health", _health),
-        Route("/api/presets", _presets),
-        Route("/api/maps", _endpoint(compute.kinematic_maps), methods=["POST"]),
-        Route("/api/predict", _endpoint(compute.predict), methods=["POST"]),
-        Route("/api/simulate", _endpoint(compute.simulate), methods=["POST"]),
-        Route("/api/export", _endpoint(compute.export_files), methods=["POST"]),
-        Route("/api/import", _endpoint(compute.import_file), methods=["POST"]),
-        Route("/api/magnetic/simulate", _endpoint(compute.magnetic_simulate), methods=["POST"]),
-        Route(
-            "/api/magnetic/limit-cycle", _endpoint(compute.magnetic_limit_cycle), methods=["POST"]
-        ),
-        Route("/api/magnetic/sweep", _endpoint(compute.magnetic_sweep), methods=["POST"]),
-        *_job_routes(jobs.Jobs()),
+        Route("/api/health", health),
+        Route("/api/presets", presets),
+        *(Route(path, _endpoint(backend, name), methods=["POST"]) for path, name in _POST),
+        *_job_routes(backend),
     ]
-    app = Starlette(routes=routes, lifespan=lifespan)
+    app = Starlette(routes=routes)
     app.add_middleware(_Headers)
     return app

@@ -9,6 +9,7 @@ exports and what ``geoswim run`` reads are the same file, validated by the same 
 from __future__ import annotations
 
 import functools
+import json
 import math
 import threading
 import time
@@ -18,6 +19,8 @@ import numpy as np
 
 from geoswim.core.errors import GeoswimError
 from geoswim.core.validate import choice, finite, finite_array, integer, non_negative, positive
+from geoswim.designer import cache
+from geoswim.designer.cache import Encoded
 from geoswim.designer.files import load_text, parse_toml, to_toml
 from geoswim.designer.shapes import build_gait
 from geoswim.gaits import NAMED_GAITS, FourierGait
@@ -32,6 +35,7 @@ __all__ = [
     "gait_toml",
     "import_file",
     "kinematic_maps",
+    "kinematic_maps_encoded",
     "magnetic_design",
     "magnetic_limit_cycle",
     "magnetic_simulate",
@@ -96,8 +100,16 @@ _MAPS_LOCK = threading.Lock()
 
 
 @functools.lru_cache(maxsize=32)
-def _maps(text: str, name: str, pair: tuple[int, int], n: int) -> dict:
-    return _compute_maps(swimmer_from({"toml": text, "name": name}), pair, n)
+def _maps(text: str, name: str, pair: tuple[int, int], n: int) -> Encoded:
+    """The maps' JSON text: from memory, else from the disk cache, else computed (and
+    cached on disk)."""
+    key = json.dumps(["maps", text, name, list(pair), n])
+    found = cache.load(key)
+    if found is None:
+        chain = swimmer_from({"toml": text, "name": name})
+        found = Encoded(cache.to_json(_compute_maps(chain, pair, n)))
+        cache.store(key, found)
+    return found
 
 
 @functools.lru_cache(maxsize=32)
@@ -174,6 +186,11 @@ def _pair(chain: LinkChain, pair: Any) -> tuple[int, int]:
 
 
 def kinematic_maps(req: dict) -> dict:
+    """:func:`kinematic_maps_encoded` as data."""
+    return json.loads(kinematic_maps_encoded(req).body)
+
+
+def kinematic_maps_encoded(req: dict) -> Encoded:
     """The swimmer's description and, for two-joint chains, the heat maps and vector fields
     over its shape plane.
 
@@ -262,33 +279,78 @@ def predict(req: dict) -> dict:
         "fourier": gait_fourier(gait),
         "components": list(_components(chain)),
     }
-    r, nodes = _bvi(chain, gait)
-    out["bvi"] = {"lie": r.bvi_lie, "curl": r.bvi_curl, "line": r.line_integral}
+    bvi, nodes = _bvi(chain, gait)
+    out["bvi"] = bvi
     out["bvi_nodes"] = nodes
     out["seconds"] = time.perf_counter() - t0
     return out
 
 
-def _bvi(chain: LinkChain, gait: FourierGait):
-    """:func:`~geoswim.kinematic.geometry.body_velocity_integrals` at the fewest quadrature
-    nodes that resolve the gait: the library refuses any resolution whose half-resolution
-    result differs by more than 1e-8 relative, so the first one accepted (trying
-    ``n_t = 64 + 16 K`` time nodes and 8 segment nodes, then doubling both up to the
-    library's defaults) gives its default-resolution value to that tolerance, in a fraction
-    of the time."""
+#: Relative agreement of full- and half-resolution quadratures that the library asks of its
+#: BVIs (:func:`geoswim.kinematic.geometry.body_velocity_integrals`), asked here too.
+BVI_RTOL = 1e-8
+
+
+@functools.lru_cache(maxsize=8)
+def _gauss(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Gauss-Legendre nodes and weights on [-1, 1]."""
+    return np.polynomial.legendre.leggauss(n)
+
+
+def _bvi(chain: LinkChain, gait: FourierGait) -> tuple[dict, list[int]]:
+    """The BVIs of :func:`geoswim.kinematic.geometry.body_velocity_integrals` from the
+    connection alone, in one vectorised evaluation of ``A`` (no derivatives):
+
+    * curl form: ``-iint_S dA = -oint A dalpha`` (Stokes, thesis Eq. 3.16-3.18), the line
+      integral by the periodic trapezoid rule on ``n_t`` nodes;
+    * Lie form: ``-iint_S (dA - [A, A]) = -oint A dalpha + iint_S [A, A]``, the bracket
+      2-form over the library's cone ``sigma = c + s (alpha(t) - c)`` (``c`` the mean shape),
+      whose integrand ``(alpha - c)^T [A_j, A_k] alpha_dot s`` is
+      ``[A (alpha - c), A alpha_dot] s``, by ``n_t`` trapezoid nodes in ``t`` and ``n_s``
+      Gauss-Legendre nodes in ``s``.
+
+    Like the library, each result is accepted only if the half-resolution rule (every other
+    ``t`` node, ``n_s / 2`` Gauss nodes) agrees with it to :data:`BVI_RTOL` of the larger of
+    the result and the stroke ``int |A alpha_dot| dt``; otherwise both resolutions double,
+    and past the library's defaults the library itself is asked (and gives its message).
+    Returns the BVIs and the nodes ``[n_t, n_s]`` used."""
+    from geoswim.core.lie import SE2, SE3
+    from geoswim.gaits import integrals as loops
+    from geoswim.kinematic.connection import local_connection
+
+    default_t = max(256, 4 * gait.resolution)
+    n_t, n_s = 48 + 16 * gait.order, 8
+    while n_t <= default_t and len(gait.breaks) == 0 and chain.n_joints >= 2:
+        T = gait.period
+        t = T * np.arange(n_t) / n_t
+        a, a_dot = gait.alpha(t), gait.alpha_dot(t)
+        c = loops.loop_mean(gait, default_t)  # the library's cone apex
+        x_full, w_full = _gauss(n_s)
+        x_half, w_half = _gauss(n_s // 2)
+        s = np.concatenate([(x_full + 1) / 2, (x_half + 1) / 2, [1.0]])  # s = 1: the loop
+        A = local_connection(chain, c + (a - c)[:, None, :] * s[None, :, None], check=False)
+        stroke_t = np.einsum("tij,tj->ti", A[:, -1], a_dot)  # A alpha_dot on the loop
+        u = np.einsum("tsij,tj->tsi", A[:, :-1], a - c)
+        v = np.einsum("tsij,tj->tsi", A[:, :-1], a_dot)
+        # [u, v] = ad_u v, in the chain's group (geometry.curvature.twist_bracket)
+        bracket = np.einsum("tsij,tsj->tsi", (SE2 if chain.planar else SE3).ad(u), v)
+        weights = (s[:n_s] * w_full / 2, s[n_s:-1] * w_half / 2)
+        results = []
+        for step, cols, w_s in ((1, slice(0, n_s), weights[0]), (2, slice(n_s, None), weights[1])):
+            h = step * T / n_t
+            line = -h * stroke_t[::step].sum(axis=0)
+            results.append((line, line + h * np.einsum("tsa,s->a", bracket[::step, cols], w_s)))
+        (line, lie), (line_half, lie_half) = results
+        floor = T / n_t * float(np.abs(stroke_t).sum())
+        scale = max(float(np.abs(line).max()), float(np.abs(lie).max()), floor, 1e-300)
+        diff = max(float(np.abs(line - line_half).max()), float(np.abs(lie - lie_half).max()))
+        if diff <= BVI_RTOL * scale:
+            return {"lie": lie, "curl": line, "line": line}, [n_t, n_s]
+        n_t, n_s = 2 * n_t, 2 * n_s
     from geoswim.kinematic.geometry import body_velocity_integrals
 
-    n_t, n_s = 64 + 16 * gait.order, 8
-    default_t = max(256, 4 * gait.resolution)
-    while True:
-        try:
-            r = body_velocity_integrals(chain, gait, n_t=n_t, n_s=n_s, simulate_motion=False)
-        except GeoswimError as err:
-            if "does not resolve" not in str(err) or (n_t >= default_t and n_s >= 24):
-                raise
-            n_t, n_s = min(2 * n_t, default_t), min(2 * n_s, 24)
-            continue
-        return r, (n_t, n_s)
+    r = body_velocity_integrals(chain, gait, simulate_motion=False)
+    return {"lie": r.bvi_lie, "curl": r.bvi_curl, "line": r.line_integral}, [default_t, 24]
 
 
 def _components(chain: LinkChain) -> tuple[str, ...]:
@@ -439,14 +501,16 @@ def import_file(req: dict) -> dict:
             "extra": {k: v for k, v in data.items() if k not in _FORM_KEYS},
         }
         return {"magnetic": form}
-    if data.get("type") in ("trans", "circle", "harmonic"):
+    if data.get("type") in _FORM_FIELDS:
         return {"field": data}
     return {"field": {"type": "file", "toml": text, "name": name}}
 
 
 # -- magnetic swimmers ----------------------------------------------------------------------
 
-_FIELD_TYPES = ("trans", "circle", "switching", "harmonic", "file")
+_FIELD_TYPES = ("trans", "circle", "switching", "harmonic", "fourier", "file")
+#: Field types the form edits (others are kept as the imported file).
+_FORM_FIELDS = ("trans", "circle", "harmonic", "fourier")
 
 
 def _magnetic_data(form: Any) -> dict:
@@ -498,6 +562,14 @@ def _field_text(form: Any) -> str:
             "frequency": f,
             "phase": finite_array("phase", _field(form, "phase", [0.0, 0.0])).tolist(),
         }
+    elif kind == "fourier":
+        # the coefficients go into the file as given: the command line's loader checks them
+        data = {"kind": "field", "type": "fourier", "frequency": f}
+        for key in ("offset", "cos", "sin"):
+            value = form.get(key)
+            if not isinstance(value, list):
+                raise GeoswimError(f"the Fourier field's {key} must be a list of numbers")
+            data[key] = value
     else:
         times = finite_array("switching times", _field(form, "times", [3.0, 6.0, 9.0])).reshape(-1)
         angles = finite_array("switching angles", _field(form, "angles", [0, 90, 180, 270]))
@@ -584,10 +656,17 @@ def magnetic_limit_cycle(req: dict) -> dict:
     (``oint_c J dtheta``) beside the simulated one."""
     from geoswim.magnetic.analysis import limit_cycle
     from geoswim.magnetic.design import decoupling as dc
+    from geoswim.magnetic.fields import Fourier
     from geoswim.magnetic.simulate import simulate_magnetic
 
     t0 = time.perf_counter()
     chain, field, _, _ = magnetic_design(req)
+    if isinstance(field, Fourier):
+        raise GeoswimError(
+            "the limit cycle is found with the compiled integrator, which takes the "
+            "single-harmonic inputs (u_trans, the sinusoid): a custom Fourier input is simulated "
+            "only"
+        )
     lc = limit_cycle(chain, field)
     f = positive("frequency", req["field"].get("frequency", 7.6))
     t = np.linspace(0.0, 1 / f, 241)

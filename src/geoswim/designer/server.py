@@ -1,5 +1,6 @@
-"""Running the designer: bind the address first (so a port in use is a one-line error), print
-the URL, serve until Ctrl-C."""
+"""Running the designer: bind the address first (so a port in use is a one-line error), start
+the application (its computing modules load in the background), print the URL, serve until
+Ctrl-C.  A browser that connects before the server loop runs waits in the socket's queue."""
 
 from __future__ import annotations
 
@@ -40,18 +41,17 @@ def bind(host: str, port: int) -> socket.socket:
 
 def serve(host: str = "127.0.0.1", port: int = 8050, *, warm: bool = True) -> None:
     """Serve the designer on ``host:port`` until interrupted (Ctrl-C); prints its URL."""
-    import uvicorn
-
     from geoswim.designer.app import create_app
 
     sock = bind(host, port)
     real_port = sock.getsockname()[1]
     shown = f"[{host}]" if ":" in host else host
-    config = uvicorn.Config(
-        create_app(warm=warm), log_level="warning", access_log=False, lifespan="on"
-    )
-    server = uvicorn.Server(config)
+    app = create_app(warm=warm)
     print(f"geoswim designer: http://{shown}:{real_port}/  (Ctrl-C stops it)", flush=True)
+    import uvicorn
+
+    config = uvicorn.Config(app, log_level="warning", access_log=False, lifespan="on")
+    server = uvicorn.Server(config)
     try:
         server.run(sockets=[sock])
     except KeyboardInterrupt:

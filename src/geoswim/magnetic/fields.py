@@ -8,7 +8,9 @@ Uniform fields are callables ``u(t)`` vectorised in time (``t`` of shape ``(...)
 covers constant fields, sinusoids, ``u_trans = B0 (1, sin w t)``, fixed rotations
 ``R_phi u`` and the slowly rotating ``u_circle`` (Eq. 4.10); :class:`Switching` pieces them
 together in time (Eq. 4.9).  These compile to segment tables for the fast integrator
-(:meth:`segments`).  :class:`FunctionField` wraps any user callable (SciPy path only), and
+(:meth:`segments`).  :class:`Fourier` is any periodic input given by its Fourier
+coefficients (several harmonics of one frequency; integrated by SciPy).
+:class:`FunctionField` wraps any user callable (SciPy path only), and
 :class:`LinearGradientField` is a spatially varying field ``B(x, t)`` with a gradient,
 giving the force of Eq. 2.25.
 """
@@ -26,6 +28,7 @@ from geoswim.core.errors import GeoswimError
 from geoswim.core.validate import finite, non_negative
 
 __all__ = [
+    "Fourier",
     "FunctionField",
     "Harmonic",
     "LinearGradientField",
@@ -250,6 +253,63 @@ class Switching(UniformField):
                 row[0] = s0 / time_scale
                 rows.append(row)
         return np.array(rows)
+
+
+@dataclass(frozen=True)
+class Fourier(UniformField):
+    """A periodic input given by its Fourier series, per component ``c = x, y``:
+
+        u_c(t) = offset_c + sum_{k=1}^{K} (cos_{c,k} cos(2 pi k f t) + sin_{c,k} sin(2 pi k f t))
+
+    ``offset`` [T] is ``(x, y)``; ``cos`` and ``sin`` [T] are two rows (x, y) of ``K``
+    coefficients each; ``frequency`` ``f`` [Hz] is the fundamental, so the input has period
+    ``1 / f``.  ``u_trans = B0 (1, sin 2 pi f t)`` is ``offset = (B0, 0)``,
+    ``sin = ((0,), (B0,))``.  Not of the harmonic family (no segment table): it is
+    integrated by SciPy."""
+
+    offset: tuple[float, float]
+    cos: tuple[tuple[float, ...], tuple[float, ...]]
+    sin: tuple[tuple[float, ...], tuple[float, ...]]
+    frequency: float
+    _c: Array = field(init=False, repr=False, compare=False)
+    _s: Array = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "offset", _vec2("field offset", self.offset))
+        rows = []
+        for name in ("cos", "sin"):
+            try:
+                a = np.asarray(getattr(self, name), dtype=float)
+            except (TypeError, ValueError):
+                a = np.empty(0)
+            if a.ndim != 2 or a.shape[0] != 2 or a.shape[1] < 1 or not np.all(np.isfinite(a)):
+                raise GeoswimError(
+                    f"field {name} must be two rows (x, y) of finite coefficients, one per "
+                    f"harmonic, got {getattr(self, name)}"
+                )
+            rows.append(a)
+        if rows[0].shape != rows[1].shape:
+            raise GeoswimError(
+                f"field cos and sin need the same number of harmonics, got "
+                f"{rows[0].shape[1]} and {rows[1].shape[1]}"
+            )
+        if not finite("field frequency [Hz]", self.frequency) > 0:
+            raise GeoswimError(f"field frequency [Hz] must be > 0, got {self.frequency}")
+        object.__setattr__(self, "cos", tuple(tuple(map(float, r)) for r in rows[0]))
+        object.__setattr__(self, "sin", tuple(tuple(map(float, r)) for r in rows[1]))
+        object.__setattr__(self, "_c", rows[0])
+        object.__setattr__(self, "_s", rows[1])
+
+    @property
+    def order(self) -> int:
+        """The number of harmonics ``K``."""
+        return self._c.shape[1]
+
+    def __call__(self, t: ArrayLike) -> Array:
+        t = np.asarray(t, dtype=float)
+        ph = 2 * math.pi * self.frequency * t[..., None] * np.arange(1, self.order + 1)
+        u = np.cos(ph) @ self._c.T + np.sin(ph) @ self._s.T
+        return u + np.asarray(self.offset)
 
 
 @dataclass(frozen=True)

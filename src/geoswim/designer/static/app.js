@@ -616,6 +616,12 @@ function setupDragging() {
     ev.preventDefault();
     ev.stopPropagation();
   }, true);
+  // on a touch screen a finger on a handle drags it instead of scrolling the page
+  gd.addEventListener("touchstart", (ev) => {
+    if (!S.gait || S.gait.kind === "fourier" || ev.touches.length !== 1) return;
+    const d = toData(ev.touches[0]);
+    if (d && nearestHandle(d) >= 0) ev.preventDefault();
+  }, {passive: false});
   gd.addEventListener("pointermove", (ev) => {
     if (drag < 0) return;
     const d = toData(ev);
@@ -777,7 +783,43 @@ function setupOptimiser() {
 
 // ---------------------------------------------------------------- magnetic mode
 
-const M = {form: null, extra: {}, fieldFile: null, timer: null, seq: 0, last: null};
+const M = {form: null, extra: {}, fieldFile: null, timer: null, seq: 0, last: null,
+  // the custom Fourier input: offset [x, y], cos and sin rows (x, y) of K coefficients [T];
+  // entries are kept as typed (a number, or the text when it is not one, for the
+  // command line's loader to name)
+  fourier: {offset: [1, 0], cos: [[0, 0], [0, 0]], sin: [[0, 0], [1, 0]]}};
+
+function typedValue(text) {
+  const t = text.trim();
+  const v = Number(t);
+  return t !== "" && isFinite(v) ? v : t;
+}
+
+function buildFourierField() {
+  const F = M.fourier, K = F.cos[0].length;
+  $("ff-order").value = String(K);
+  const t = $("ff-table");
+  t.innerHTML = "";
+  const head = ["", "offset"];
+  for (let k = 1; k <= K; k++) head.push(`cos ${k}`, `sin ${k}`);
+  textRow(t, head, "th");
+  ["Bx", "By"].forEach((label, c) => {
+    const tr = document.createElement("tr");
+    const th = document.createElement("th"); th.textContent = label; tr.appendChild(th);
+    const cell = (get, set, name) => {
+      const td = document.createElement("td"), inp = document.createElement("input");
+      inp.type = "text"; inp.inputMode = "decimal"; inp.value = String(get()); inp.name = name;
+      inp.addEventListener("input", () => { set(typedValue(inp.value)); M.fieldFile = null; magChanged(); });
+      td.appendChild(inp); tr.appendChild(td);
+    };
+    cell(() => F.offset[c], (v) => { F.offset[c] = v; }, `ff-offset-${c}`);
+    for (let k = 0; k < K; k++) {
+      cell(() => F.cos[c][k], (v) => { F.cos[c][k] = v; }, `ff-cos-${c}-${k}`);
+      cell(() => F.sin[c][k], (v) => { F.sin[c][k] = v; }, `ff-sin-${c}-${k}`);
+    }
+    t.appendChild(tr);
+  });
+}
 
 function magParams() {
   const n = Number($("mag-links").value);
@@ -830,6 +872,11 @@ function fieldParams() {
   const f = {type, B0, frequency};
   if (type === "circle") f.w_slow = Number($("field-wslow").value);
   if (type === "switching") { f.times = list("field-times"); f.angles = list("field-angles"); }
+  if (type === "fourier") {
+    f.offset = M.fourier.offset.slice();
+    f.cos = M.fourier.cos.map((r) => r.slice());
+    f.sin = M.fourier.sin.map((r) => r.slice());
+  }
   if (type === "harmonic") {
     f.offset = [Number($("h-ox").value), Number($("h-oy").value)];
     f.amplitude = [Number($("h-ax").value), Number($("h-ay").value)];
@@ -843,6 +890,7 @@ function syncFieldFields() {
   $("field-circle").hidden = t !== "circle";
   $("field-switching").hidden = t !== "switching";
   $("field-harmonic").hidden = t !== "harmonic";
+  $("field-fourier").hidden = t !== "fourier";
 }
 
 function magRequest(extra = {}) {
@@ -850,6 +898,7 @@ function magRequest(extra = {}) {
 }
 
 function magChanged() {
+  M.last = null;  // exports wait for the answer of the current design
   document.body.dataset.magIdle = "false";
   clearTimeout(M.timer);
   M.timer = setTimeout(() => { M.timer = null; magSimulate(); }, 200);
@@ -962,6 +1011,11 @@ function setupMagnetic() {
   for (const id of ["field-B0", "field-frequency", "field-wslow", "field-times", "field-angles", "h-ox", "h-oy", "h-ax", "h-ay", "h-px", "h-py", "mag-cycles"]) {
     $(id).addEventListener("input", () => { if (id !== "field-frequency" && id !== "mag-cycles") M.fieldFile = null; magChanged(); });
   }
+  $("ff-order").addEventListener("change", () => {
+    const K = Math.max(1, Math.min(32, Math.round(Number($("ff-order").value)) || 1));
+    for (const rows of [M.fourier.cos, M.fourier.sin]) for (const r of rows) { while (r.length < K) r.push(0); r.length = K; }
+    buildFourierField(); M.fieldFile = null; magChanged();
+  });
   $("mag-limit").addEventListener("click", magLimitCycle);
   $("mag-sweep").addEventListener("click", magSweep);
   $("magnetic-file").addEventListener("change", async () => {
@@ -984,6 +1038,10 @@ function setupMagnetic() {
         $("field-type").value = fd.type;
         if (fd.B0 !== undefined) $("field-B0").value = fd.B0;
         if (fd.w_slow !== undefined && fd.w_slow !== null) $("field-wslow").value = fd.w_slow;
+        if (fd.type === "fourier") {
+          M.fourier = {offset: fd.offset.slice(), cos: fd.cos.map((r) => r.slice()), sin: fd.sin.map((r) => r.slice())};
+          buildFourierField();
+        }
         if (fd.type === "harmonic") {
           [$("h-ox").value, $("h-oy").value] = fd.offset; [$("h-ax").value, $("h-ay").value] = fd.amplitude; [$("h-px").value, $("h-py").value] = fd.phase;
         }
@@ -1004,6 +1062,7 @@ function setupMagnetic() {
   $("export-magrun").addEventListener("click", exp("run.toml"));
   sel.value = "two-link";
   buildMagParams(S.presets.magnetic["two-link"]);
+  buildFourierField();
   syncFieldFields();
 }
 
