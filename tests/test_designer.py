@@ -113,9 +113,9 @@ def test_prediction_is_the_library_bvi(swimmer, chain, gait):
     g = build_gait(gait, np.asarray(chain.offsets, float))
     ref = body_velocity_integrals(chain, g, simulate_motion=False)  # default resolution
     scale = np.abs(ref.bvi_curl).max()
-    np.testing.assert_allclose(r["bvi"]["lie"], ref.bvi_lie, rtol=0, atol=1e-7 * scale)
-    np.testing.assert_allclose(r["bvi"]["curl"], ref.bvi_curl, rtol=0, atol=1e-7 * scale)
-    np.testing.assert_allclose(r["bvi"]["line"], ref.line_integral, rtol=0, atol=1e-7 * scale)
+    np.testing.assert_allclose(r["bvi"]["lie"], ref.bvi_lie, rtol=0, atol=1e-10 * scale)
+    np.testing.assert_allclose(r["bvi"]["curl"], ref.bvi_curl, rtol=0, atol=1e-10 * scale)
+    np.testing.assert_allclose(r["bvi"]["line"], ref.line_integral, rtol=0, atol=1e-10 * scale)
     np.testing.assert_allclose(np.array(r["curve"]).T, g.sample(241), atol=1e-14)
 
 
@@ -166,7 +166,8 @@ def test_maps_and_prediction_for_any_number_of_joints():
     g = build_gait(gait, np.zeros(3))
     bvi = body_velocity_integrals(chain, g, simulate_motion=False)
     scale = np.abs(bvi.bvi_curl).max()
-    np.testing.assert_allclose(p4["bvi"]["lie"], bvi.bvi_lie, rtol=0, atol=1e-7 * scale)
+    np.testing.assert_allclose(p4["bvi"]["lie"], bvi.bvi_lie, rtol=0, atol=1e-10 * scale)
+    np.testing.assert_allclose(p4["bvi"]["curl"], bvi.bvi_curl, rtol=0, atol=1e-10 * scale)
     s4 = compute.simulate({"swimmer": four, "gait": gait, "cycles": 2})
     assert len(s4["per_cycle"]) == 3
 
