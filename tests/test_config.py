@@ -479,6 +479,7 @@ def test_option_names_come_from_their_registries():
         "constant",
         "sinusoid",
         "harmonic",
+        "fourier",
         "trans",
         "circle",
         "rotated",
