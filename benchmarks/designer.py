@@ -6,13 +6,17 @@
   its BVI prediction (``body[data-ready]``), and until the first simulation is shown;
 * prediction update after a gait edit: an ellipse value typed on the page until the page
   shows the estimate from its curvature grid (measured by the page), and until it shows the
-  library's exact BVIs (round trip measured by the page, and the server's compute time);
+  library's exact BVIs (round trip measured by the page: until the answer has arrived, and
+  until it is shown; and the server's compute time);
 * simulated result for the 3D swimmer at 200 cycles: ``/api/simulate`` round trip;
 * the framework's own overhead: round trip of ``/api/health`` (no computation).
 
 Beside each wall-clock time the CPU time the server process spent on that step (user +
 system, all its threads, from ``/proc/PID/stat``) is recorded: on a loaded machine the wall
-clock includes waiting for a core, the CPU time does not.
+clock includes waiting for a core, the CPU time does not.  The server's start counts its
+background warm-up too (it runs beside the page's requests), so ``server_critical_path_cpu_s``
+also gives the CPU time of the server's own steps until the page is ready, run one after the
+other in a fresh process.
 
 Targets: page ready <= 3 s, prediction <= 100 ms, 200-cycle 3D simulation <= 1 s.  The load
 average of the machine is printed with the numbers; compare runs only at similar load.
@@ -72,6 +76,40 @@ def _stats(xs: list[float]) -> dict:
     }
 
 
+#: The server's work until the page is ready, step by step in a fresh process (no browser, no
+#: warm-up thread): CPU seconds since the interpreter started, after each step.
+_CRITICAL_PATH = """
+import json, time
+steps = {}
+def mark(name):
+    steps[name] = time.process_time()
+import geoswim.cli
+mark("cli_imported")
+import uvicorn, geoswim.designer.app
+mark("server_imported")
+from geoswim.designer import compute
+mark("compute_imported")
+compute.presets()
+sw = {"toml": compute.SWIMMER_PRESETS["swimmer3d"], "name": "swimmer3d.toml"}
+compute.kinematic_maps_encoded({"swimmer": sw})
+mark("maps")
+gait = {"kind": "ellipse", "center": [4.2, 1.1], "radii": [0.7, -0.7], "angle": 1.5708}
+compute.predict({"swimmer": sw, "gait": gait})
+mark("first_prediction")
+compute.simulate({"swimmer": sw, "gait": gait, "cycles": 20})
+mark("first_simulation")
+print(json.dumps(steps))
+"""
+
+
+def critical_path_cpu() -> dict:
+    """CPU seconds of :data:`_CRITICAL_PATH`'s steps (maps from the disk cache when cached)."""
+    res = subprocess.run(
+        [sys.executable, "-c", _CRITICAL_PATH], capture_output=True, text=True, check=True
+    )
+    return json.loads(res.stdout.strip().splitlines()[-1])
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=20)
@@ -110,15 +148,17 @@ def main() -> None:
         out["warm_s"] = time.perf_counter() - t_start
         out["warm_cpu_s"] = _cpu(proc.pid)
 
-        trips, server, estimates = [], [], []
+        trips, fetches, server, estimates = [], [], [], []
         c0 = _cpu(proc.pid)
         for k in range(args.repeats):
             page.fill("#el-r1", f"{0.5 + 0.01 * k:.2f}")
             estimates.append(float(page.get_attribute("body", "data-estimate-ms")) / 1e3)
             page.wait_for_selector("body[data-idle='true']", state="attached", timeout=60_000)
             trips.append(float(page.get_attribute("body", "data-predict-ms")) / 1e3)
+            fetches.append(float(page.get_attribute("body", "data-predict-fetch-ms")) / 1e3)
         out["prediction_estimate_on_page"] = _stats(estimates)
         out["prediction_exact_page_round_trip"] = _stats(trips)
+        out["prediction_exact_page_fetch"] = _stats(fetches)
         out["prediction_page_edit_server_cpu_ms"] = 1e3 * (_cpu(proc.pid) - c0) / args.repeats
 
         sw = {"toml": compute.SWIMMER_PRESETS["swimmer3d"], "name": "swimmer3d.toml"}
@@ -153,6 +193,7 @@ def main() -> None:
         proc.wait(timeout=30)
         browser.close()
         pw.stop()
+    out["server_critical_path_cpu_s"] = critical_path_cpu()
     out["load_average_after"] = os.getloadavg()
     text = json.dumps(out, indent=2)
     print(text)

@@ -58,9 +58,9 @@ def page(browser, server, tmp_path):
     assert not errors, errors
 
 
-def shot(pg, tmp_path: Path, name: str) -> Path:
+def shot(pg, tmp_path: Path, name: str, *, full_page: bool = True) -> Path:
     path = tmp_path / f"{name}.png"
-    pg.screenshot(path=str(path), full_page=True)
+    pg.screenshot(path=str(path), full_page=full_page)
     assert path.stat().st_size > 10_000
     if SHOTS:
         Path(SHOTS).mkdir(parents=True, exist_ok=True)
@@ -325,7 +325,9 @@ def test_designer_fits_the_window(browser, server, tmp_path, width):
     if width < 600:
         controls = pg.locator("#kinematic .controls").bounding_box()
         assert controls["y"] + controls["height"] <= pg.locator("#map").bounding_box()["y"]
-        shot(pg, tmp_path, "designer-phone")
+        pg.locator("#map").scroll_into_view_if_needed()
+        pg.evaluate("() => window.scrollBy(0, -60)")
+        shot(pg, tmp_path, "designer-phone", full_page=False)
     pg.click("#tab-magnetic")
     wait_idle(pg, "mag-idle")
     check(["#mag-trajectory"])

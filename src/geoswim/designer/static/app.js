@@ -385,12 +385,14 @@ async function requestPredict() {
   const t0 = performance.now();
   try {
     const r = await api("/api/predict", {swimmer: S.swimmer, gait: gaitSpec()});
+    document.body.dataset.predictFetchMs = (performance.now() - t0).toFixed(1);
     if (seq >= S.shownPredict) {
       S.shownPredict = seq;
       S.curve = r.curve;
       S.lastPredict = r;
       S.predictEdit = edit;
-      drawGait();
+      // an ellipse is drawn exactly as the server draws it already; fitted loops change
+      if (S.gait.kind !== "ellipse") drawGait();
       renderMotion();
       showError("");
       const ms = performance.now() - t0;
