@@ -164,9 +164,12 @@ def main() -> None:
         sw = {"toml": compute.SWIMMER_PRESETS["swimmer3d"], "name": "swimmer3d.toml"}
         gait = {"kind": "ellipse", "center": [4.2, 1.1], "radii": [0.7, -0.7], "angle": 1.5708}
         c0 = _cpu(proc.pid)
+        http = []
         for _ in range(args.repeats):
-            _, r = _post(url + "api/predict", {"swimmer": sw, "gait": gait})
+            dt, r = _post(url + "api/predict", {"swimmer": sw, "gait": gait})
+            http.append(dt)
             server.append(r["seconds"])
+        out["prediction_http_round_trip"] = _stats(http)
         out["prediction_server_compute"] = _stats(server)
         out["prediction_server_cpu_ms"] = 1e3 * (_cpu(proc.pid) - c0) / args.repeats
 
