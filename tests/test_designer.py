@@ -119,6 +119,24 @@ def test_prediction_is_the_library_bvi(swimmer, chain, gait):
     np.testing.assert_allclose(np.array(r["curve"]).T, g.sample(241), atol=1e-14)
 
 
+def test_prediction_doubles_its_nodes_until_resolved_and_stays_the_library_bvi():
+    """A large third-order loop is not resolved at the first nodes (half resolution differs
+    by more than 1e-8): the nodes double and the result is still the library's."""
+    gait = {
+        "kind": "fourier",
+        "offset": [0.0, 0.0],
+        "cos": [[1.0, 0.0, 0.2], [0.0, 0.0, 0.0]],
+        "sin": [[0.0, 0.0, 0.0], [1.0, 0.0, 0.15]],
+    }
+    r = compute.predict({"swimmer": PURCELL, "gait": gait})
+    assert r["bvi_nodes"][0] > 48 + 16 * 3
+    g = build_gait(gait, np.zeros(2))
+    ref = body_velocity_integrals(purcell(), g, simulate_motion=False)
+    scale = np.abs(ref.bvi_curl).max()
+    np.testing.assert_allclose(r["bvi"]["lie"], ref.bvi_lie, rtol=0, atol=1e-10 * scale)
+    np.testing.assert_allclose(r["bvi"]["curl"], ref.bvi_curl, rtol=0, atol=1e-10 * scale)
+
+
 @pytest.mark.parametrize(("swimmer", "chain"), [(SW3D, swimmer3d()), (PURCELL, purcell())])
 def test_simulation_per_cycle_and_trajectory(swimmer, chain):
     gait = ELLIPSE if swimmer is SW3D else {"kind": "ellipse", "center": [0, 0], "radii": [1, 0.7]}
