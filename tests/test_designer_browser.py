@@ -331,6 +331,21 @@ def test_designer_fits_the_window(browser, server, tmp_path, width):
     pg.click("#tab-magnetic")
     wait_idle(pg, "mag-idle")
     check(["#mag-trajectory"])
+    if width > 600:  # a window narrowed to a phone's width: the plots follow
+        pg.set_viewport_size({"width": 390, "height": 900})
+        width = 390
+        pg.wait_for_function(
+            "() => document.querySelector('#mag-trajectory .main-svg')"
+            ".getBoundingClientRect().width < 390",
+            timeout=30_000,
+        )
+        check(["#mag-trajectory"])
+        pg.click("#tab-kinematic")
+        pg.wait_for_function(
+            "() => document.querySelector('#map .main-svg').getBoundingClientRect().width < 390",
+            timeout=30_000,
+        )
+        check(["#map", "#trajectory"])
     ctx.close()
     assert not errors, errors
 
