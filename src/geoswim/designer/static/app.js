@@ -798,29 +798,36 @@ function typedValue(text) {
 }
 
 function buildFourierField() {
+  // one row per harmonic (the offset first), the x and y coefficients side by side
   const F = M.fourier, K = F.cos[0].length;
   $("ff-order").value = String(K);
   const t = $("ff-table");
   t.innerHTML = "";
-  const head = ["", "offset"];
-  for (let k = 1; k <= K; k++) head.push(`cos ${k}`, `sin ${k}`);
-  textRow(t, head, "th");
-  ["Bx", "By"].forEach((label, c) => {
+  textRow(t, ["", "Bx: cos", "Bx: sin", "By: cos", "By: sin"], "th");
+  const cell = (tr, get, set, name) => {
+    const td = document.createElement("td"), inp = document.createElement("input");
+    inp.type = "text"; inp.inputMode = "decimal"; inp.value = String(get()); inp.name = name;
+    inp.addEventListener("input", () => { set(typedValue(inp.value)); M.fieldFile = null; magChanged(); });
+    td.appendChild(inp); tr.appendChild(td);
+  };
+  const row = (label) => {
     const tr = document.createElement("tr");
     const th = document.createElement("th"); th.textContent = label; tr.appendChild(th);
-    const cell = (get, set, name) => {
-      const td = document.createElement("td"), inp = document.createElement("input");
-      inp.type = "text"; inp.inputMode = "decimal"; inp.value = String(get()); inp.name = name;
-      inp.addEventListener("input", () => { set(typedValue(inp.value)); M.fieldFile = null; magChanged(); });
-      td.appendChild(inp); tr.appendChild(td);
-    };
-    cell(() => F.offset[c], (v) => { F.offset[c] = v; }, `ff-offset-${c}`);
-    for (let k = 0; k < K; k++) {
-      cell(() => F.cos[c][k], (v) => { F.cos[c][k] = v; }, `ff-cos-${c}-${k}`);
-      cell(() => F.sin[c][k], (v) => { F.sin[c][k] = v; }, `ff-sin-${c}-${k}`);
-    }
     t.appendChild(tr);
-  });
+    return tr;
+  };
+  const off = row("offset");
+  for (const c of [0, 1]) {
+    cell(off, () => F.offset[c], (v) => { F.offset[c] = v; }, `ff-offset-${c}`);
+    off.appendChild(document.createElement("td"));
+  }
+  for (let k = 0; k < K; k++) {
+    const tr = row(`k = ${k + 1}`);
+    for (const c of [0, 1]) {
+      cell(tr, () => F.cos[c][k], (v) => { F.cos[c][k] = v; }, `ff-cos-${c}-${k}`);
+      cell(tr, () => F.sin[c][k], (v) => { F.sin[c][k] = v; }, `ff-sin-${c}-${k}`);
+    }
+  }
 }
 
 function magParams() {
