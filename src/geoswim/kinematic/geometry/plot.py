@@ -19,7 +19,7 @@ from geoswim.gaits import FourierGait
 __all__ = ["plot_bvi_error", "plot_connection", "plot_curvature", "plot_sigma_min"]
 
 #: Figure titles of the curvature variables; ``curvature`` is titled by the dataset's ``form``.
-_LABELS = {
+_LABELS: dict[str | tuple[str, str | None], str] = {
     "curl_A": "curl A (raw odometry, Eq. 3.18)",
     "bracket": "[A1, A2] (Lie bracket term)",
     ("curvature", "curl"): "curl A (raw odometry, Eq. 3.18)",
@@ -39,7 +39,7 @@ def _grid(n_panels: int, ax: Any = None, ncols: int = 3) -> tuple[Any, tuple[Any
     return fig, tuple(axes.flat[:n_panels])
 
 
-def _overlay(ax, gaits: Sequence[FourierGait]) -> None:
+def _overlay(ax: Any, gaits: Sequence[FourierGait]) -> None:
     for g in gaits:
         loop = g.sample(400)
         ax.plot(loop[:, 0], loop[:, 1], "k-", lw=1.6)
@@ -57,7 +57,7 @@ def plot_curvature(
     ax: Any = None,
     var: str = "curvature",
     gaits: Sequence[FourierGait] = (),
-    errors: dict | None = None,
+    errors: dict[str, Any] | None = None,
     **style: Any,
 ) -> PlotResult:
     """Heat map per group component of ``ds[var]`` (``curvature``, ``curl_A`` or ``bracket``)
