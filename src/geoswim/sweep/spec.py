@@ -38,7 +38,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from geoswim.core.errors import GeoswimError
-from geoswim.core.messages import short, validate
+from geoswim.core.messages import Integer, Real, field_error, short, validate
 from geoswim.core.tomlio import read_toml
 from geoswim.core.validate import suggest
 from geoswim.sweep.models import MODELS
@@ -95,10 +95,10 @@ class Axis(BaseModel):
         _no_booleans(data, "")
         return data
 
-    values: list[float] | None = None
-    start: float | None = None
-    stop: float | None = None
-    num: int | None = None
+    values: list[Real] | None = None
+    start: Real | None = None
+    stop: Real | None = None
+    num: Integer | None = None
     scale: Literal["linear", "log"] = "linear"
 
     @model_validator(mode="after")
@@ -112,30 +112,38 @@ class Axis(BaseModel):
             if not all(math.isfinite(v) for v in self.values):
                 raise ValueError("values must be finite")
             return self
-        if any(v is None for v in ranged):
+        if self.start is None or self.stop is None or self.num is None:
             raise ValueError("give 'values', or all of 'start', 'stop' and 'num'")
-        if self.num < 1:
-            raise ValueError(f"empty range: num = {self.num}; give num >= 1")
-        if not (math.isfinite(self.start) and math.isfinite(self.stop)):
+        start, stop, num = self.start, self.stop, self.num
+        if num < 1:
+            raise ValueError(f"empty range: num = {num}; give num >= 1")
+        if not (math.isfinite(start) and math.isfinite(stop)):
             raise ValueError("start and stop must be finite")
-        if self.num > 1 and self.start == self.stop:
+        if num > 1 and start == stop:
             raise ValueError("empty range: start == stop with num > 1")
-        if self.scale == "log" and (self.start <= 0 or self.stop <= 0):
+        if self.scale == "log" and (start <= 0 or stop <= 0):
             raise ValueError("a log axis needs positive start and stop")
         return self
+
+    def _range(self) -> tuple[float, float, int]:
+        """``(start, stop, num)`` of a ranged axis (validated: all given)."""
+        if self.start is None or self.stop is None or self.num is None:  # built unvalidated
+            raise GeoswimError("a sweep axis needs 'values', or 'start', 'stop' and 'num'")
+        return self.start, self.stop, self.num
 
     @property
     def size(self) -> int:
         """Number of values (without building the grid)."""
-        return len(self.values) if self.values is not None else int(self.num)
+        return len(self.values) if self.values is not None else self._range()[2]
 
     def grid(self) -> np.ndarray:
         """The axis's values as a float array."""
         if self.values is not None:
             return np.asarray(self.values, dtype=float)
+        start, stop, num = self._range()
         if self.scale == "log":
-            return np.geomspace(self.start, self.stop, self.num)
-        return np.linspace(self.start, self.stop, self.num)
+            return np.geomspace(start, stop, num)
+        return np.linspace(start, stop, num)
 
 
 class SweepSpec(BaseModel):
@@ -145,7 +153,7 @@ class SweepSpec(BaseModel):
     model: str
     axes: dict[str, Axis] = Field(min_length=1)
     fixed: dict[str, float | int | str] = Field(default_factory=dict)
-    chunk_size: int = Field(default=1000, gt=0)
+    chunk_size: Integer = Field(default=1000, gt=0)
 
     @model_validator(mode="before")
     @classmethod
@@ -279,9 +287,20 @@ def spec_differences(old: dict, new: dict, limit: int = 4) -> list[str]:
 
 
 def spec_from_mapping(data: dict, *, source: str = "sweep spec") -> SweepSpec:
-    """Validate a parsed mapping; errors name the source and the field."""
+    """Validate a parsed mapping; errors name the source and the field.  An optional
+    ``kind = "sweep"`` (the key every other configuration file starts with) is accepted and
+    dropped, so it changes neither the spec nor its fingerprint."""
     if not isinstance(data, dict):
         raise GeoswimError(f"{source}: expected a table of sweep settings, got {short(data)}")
+    if "kind" in data:
+        if data["kind"] != "sweep":
+            raise field_error(
+                source,
+                "kind",
+                data["kind"],
+                "a sweep file has kind = 'sweep' or no kind (other kinds are read by geoswim run)",
+            )
+        data = {k: v for k, v in data.items() if k != "kind"}
     return validate(SweepSpec, data, source)
 
 
