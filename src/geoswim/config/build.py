@@ -269,7 +269,7 @@ def build_field(spec: Any, source: str, prefix: tuple) -> Any:
                 "the x and y rows need the same number of harmonics (pad with zeros)",
             )
         return F.Fourier(
-            tuple(spec.offset),
+            _vec2(spec.offset),
             (tuple(spec.cos[0]), tuple(spec.cos[1])),
             (tuple(spec.sin[0]), tuple(spec.sin[1])),
             spec.frequency,

@@ -148,7 +148,7 @@ class HarmonicField(_Strict):
 #: Most harmonics a ``fourier`` field may have.
 MAX_FIELD_HARMONICS = 32
 _Coefficients = Annotated[
-    list[Annotated[list[float], Field(min_length=1, max_length=MAX_FIELD_HARMONICS)]],
+    list[Annotated[list[Real], Field(min_length=1, max_length=MAX_FIELD_HARMONICS)]],
     Field(min_length=2, max_length=2),
 ]
 
