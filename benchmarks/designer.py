@@ -6,9 +6,17 @@
   its BVI prediction (``body[data-ready]``), and until the first simulation is shown;
 * prediction update after a gait edit: an ellipse value typed on the page until the page
   shows the estimate from its curvature grid (measured by the page), and until it shows the
-  library's exact BVIs (round trip measured by the page, and the server's compute time);
+  library's exact BVIs (round trip measured by the page: until the answer has arrived, and
+  until it is shown; and the server's compute time);
 * simulated result for the 3D swimmer at 200 cycles: ``/api/simulate`` round trip;
 * the framework's own overhead: round trip of ``/api/health`` (no computation).
+
+Beside each wall-clock time the CPU time the server process spent on that step (user +
+system, all its threads, from ``/proc/PID/stat``) is recorded: on a loaded machine the wall
+clock includes waiting for a core, the CPU time does not.  The server's start counts its
+background warm-up too (it runs beside the page's requests), so ``server_critical_path_cpu_s``
+also gives the CPU time of the server's own steps until the page is ready, run one after the
+other in a fresh process.
 
 Targets: page ready <= 3 s, prediction <= 100 ms, 200-cycle 3D simulation <= 1 s.  The load
 average of the machine is printed with the numbers; compare runs only at similar load.
@@ -49,6 +57,15 @@ def _post(url: str, body: dict) -> tuple[float, dict]:
     return time.perf_counter() - t0, out
 
 
+_TICK = os.sysconf("SC_CLK_TCK")
+
+
+def _cpu(pid: int) -> float:
+    """User + system CPU seconds of process ``pid`` so far (all its threads)."""
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / _TICK
+
+
 def _stats(xs: list[float]) -> dict:
     xs = sorted(xs)
     return {
@@ -57,6 +74,40 @@ def _stats(xs: list[float]) -> dict:
         "min_ms": 1e3 * xs[0],
         "n": len(xs),
     }
+
+
+#: The server's work until the page is ready, step by step in a fresh process (no browser, no
+#: warm-up thread): CPU seconds since the interpreter started, after each step.
+_CRITICAL_PATH = """
+import json, time
+steps = {}
+def mark(name):
+    steps[name] = time.process_time()
+import geoswim.cli
+mark("cli_imported")
+import uvicorn, geoswim.designer.app
+mark("server_imported")
+from geoswim.designer import compute
+mark("compute_imported")
+compute.presets()
+sw = {"toml": compute.SWIMMER_PRESETS["swimmer3d"], "name": "swimmer3d.toml"}
+compute.kinematic_maps_encoded({"swimmer": sw})
+mark("maps")
+gait = {"kind": "ellipse", "center": [4.2, 1.1], "radii": [0.7, -0.7], "angle": 1.5708}
+compute.predict({"swimmer": sw, "gait": gait})
+mark("first_prediction")
+compute.simulate({"swimmer": sw, "gait": gait, "cycles": 20})
+mark("first_simulation")
+print(json.dumps(steps))
+"""
+
+
+def critical_path_cpu() -> dict:
+    """CPU seconds of :data:`_CRITICAL_PATH`'s steps (maps from the disk cache when cached)."""
+    res = subprocess.run(
+        [sys.executable, "-c", _CRITICAL_PATH], capture_output=True, text=True, check=True
+    )
+    return json.loads(res.stdout.strip().splitlines()[-1])
 
 
 def main() -> None:
@@ -81,37 +132,57 @@ def main() -> None:
         line = proc.stdout.readline().decode()
         url = re.search(r"http://127\.0\.0\.1:\d+/", line).group(0)
         out["url_printed_s"] = time.perf_counter() - t_start
+        out["url_printed_cpu_s"] = _cpu(proc.pid)
         page = browser.new_page(viewport={"width": 1280, "height": 900})
         page.goto(url)
         page.wait_for_selector("body[data-ready='true']", state="attached", timeout=120_000)
         out["page_ready_s"] = time.perf_counter() - t_start
+        out["page_ready_cpu_s"] = _cpu(proc.pid)
         page.wait_for_selector("body[data-sim-seq]", state="attached", timeout=120_000)
         out["first_simulation_shown_s"] = time.perf_counter() - t_start
+        out["first_simulation_shown_cpu_s"] = _cpu(proc.pid)
         page.wait_for_selector("body[data-idle='true']", state="attached", timeout=120_000)
+        # the background warm-up of the kernels the page has not asked for yet
+        while not json.loads(urllib.request.urlopen(url + "api/health", timeout=30).read())["warm"]:
+            time.sleep(0.1)
+        out["warm_s"] = time.perf_counter() - t_start
+        out["warm_cpu_s"] = _cpu(proc.pid)
 
-        trips, server, estimates = [], [], []
+        trips, fetches, server, estimates = [], [], [], []
+        c0 = _cpu(proc.pid)
         for k in range(args.repeats):
             page.fill("#el-r1", f"{0.5 + 0.01 * k:.2f}")
             estimates.append(float(page.get_attribute("body", "data-estimate-ms")) / 1e3)
             page.wait_for_selector("body[data-idle='true']", state="attached", timeout=60_000)
             trips.append(float(page.get_attribute("body", "data-predict-ms")) / 1e3)
+            fetches.append(float(page.get_attribute("body", "data-predict-fetch-ms")) / 1e3)
         out["prediction_estimate_on_page"] = _stats(estimates)
         out["prediction_exact_page_round_trip"] = _stats(trips)
+        out["prediction_exact_page_fetch"] = _stats(fetches)
+        out["prediction_page_edit_server_cpu_ms"] = 1e3 * (_cpu(proc.pid) - c0) / args.repeats
 
         sw = {"toml": compute.SWIMMER_PRESETS["swimmer3d"], "name": "swimmer3d.toml"}
         gait = {"kind": "ellipse", "center": [4.2, 1.1], "radii": [0.7, -0.7], "angle": 1.5708}
+        c0 = _cpu(proc.pid)
+        http = []
         for _ in range(args.repeats):
-            _, r = _post(url + "api/predict", {"swimmer": sw, "gait": gait})
+            dt, r = _post(url + "api/predict", {"swimmer": sw, "gait": gait})
+            http.append(dt)
             server.append(r["seconds"])
+        out["prediction_http_round_trip"] = _stats(http)
         out["prediction_server_compute"] = _stats(server)
+        out["prediction_server_cpu_ms"] = 1e3 * (_cpu(proc.pid) - c0) / args.repeats
 
         sims, sim_compute = [], []
-        for _ in range(max(3, args.repeats // 4)):
+        n_sim = max(3, args.repeats // 4)
+        c0 = _cpu(proc.pid)
+        for _ in range(n_sim):
             dt, r = _post(url + "api/simulate", {"swimmer": sw, "gait": gait, "cycles": 200})
             sims.append(dt)
             sim_compute.append(r["seconds"])
         out["simulate_3d_200_cycles_round_trip"] = _stats(sims)
         out["simulate_3d_200_cycles_server_compute"] = _stats(sim_compute)
+        out["simulate_3d_200_cycles_server_cpu_ms"] = 1e3 * (_cpu(proc.pid) - c0) / n_sim
 
         health = []
         for _ in range(5 * args.repeats):
@@ -125,6 +196,7 @@ def main() -> None:
         proc.wait(timeout=30)
         browser.close()
         pw.stop()
+    out["server_critical_path_cpu_s"] = critical_path_cpu()
     out["load_average_after"] = os.getloadavg()
     text = json.dumps(out, indent=2)
     print(text)
