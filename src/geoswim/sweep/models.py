@@ -54,6 +54,9 @@ STATUS_MEANINGS = {
 
 #: Most cycles one sweep point may simulate (a typo's 1e300 is refused before any work).
 MAX_CYCLES = 1e6
+#: Most Magnus steps per cycle (4th order: 1e5 steps resolve any gait far below rounding;
+#: the step times of every point are held in memory, so a typo's 1e12 is refused up front).
+MAX_STEPS_PER_CYCLE = 100_000
 #: Largest whole-number parameter value (``2**53``: beyond it floats skip integers).
 MAX_INT = 2**53
 
@@ -364,7 +367,9 @@ def _gait_model() -> Model:
             "radius_2": Param("rad", 0.5),
             "angle": Param("rad", 0.0, doc="ellipse orientation"),
             "cycles": Param("1", 1.0, sweepable=False, gt=0, le=MAX_CYCLES),
-            "steps_per_cycle": Param("1", 100, kind="int", sweepable=False, ge=4),
+            "steps_per_cycle": Param(
+                "1", 100, kind="int", sweepable=False, ge=4, le=MAX_STEPS_PER_CYCLE
+            ),
         },
         outputs={
             "x": ("body lengths", "final position, x"),
