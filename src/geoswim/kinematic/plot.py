@@ -15,27 +15,18 @@ from geoswim.core.plotting import PlotResult, axes_for
 if TYPE_CHECKING:
     from geoswim.kinematic.simulate import GaitTrajectory
 
-__all__ = ["plot_trajectory"]
+__all__ = ["plot_path", "plot_trajectory"]
 
 
-def plot_trajectory(
-    traj: GaitTrajectory,
-    *,
-    ax: Any = None,
-    body_lengths: bool = True,
-    **style: Any,
+def plot_path(
+    positions: Any, *, ax: Any = None, unit: str = "body lengths", **style: Any
 ) -> PlotResult:
-    """Path of the body-frame origin (Fig. 3.5 / 3.9 style for spatial swimmers).
-
-    Positions are drawn in body lengths (reference-link lengths, Eq. 3.21) when
-    ``body_lengths`` is true, else in metres.  Planar trajectories go on 2D axes, spatial ones
-    on 3D axes (created if ``ax`` is None); ``style`` goes to the path's ``plot`` call (its
-    label defaults to the gait's name)."""
-    p = traj.positions / (traj.chain.body_length if body_lengths else 1.0)
-    unit = "body lengths" if body_lengths else "m"
-    fig, (ax,) = axes_for(ax, figsize=(6, 5), projection=None if traj.planar else "3d")
-    style.setdefault("label", traj.gait.name)
-    if traj.planar:
+    """A path ``positions (n, 2)`` on 2D axes or ``(n, 3)`` on cubic 3D axes (created if ``ax``
+    is None), its start marked, the axes labelled in ``unit``; ``style`` goes to its ``plot``."""
+    p = np.asarray(positions, dtype=float)
+    planar = p.shape[-1] == 2
+    fig, (ax,) = axes_for(ax, figsize=(6, 5), projection=None if planar else "3d")
+    if planar:
         (line,) = ax.plot(p[:, 0], p[:, 1], **style)
         (start,) = ax.plot(*p[0], "o", color="k", ms=4)
         ax.set_aspect("equal", adjustable="datalim")
@@ -51,5 +42,23 @@ def plot_trajectory(
         ax.set_zlim(mid[2] - span, mid[2] + span)
     ax.set_xlabel(f"x [{unit}]")
     ax.set_ylabel(f"y [{unit}]")
-    ax.set_title(f"{traj.chain.name}: {traj.gait.name}, {traj.t[-1] - traj.t[0]:g} s")
     return PlotResult(fig, (ax,), (line, start))
+
+
+def plot_trajectory(
+    traj: GaitTrajectory,
+    *,
+    ax: Any = None,
+    body_lengths: bool = True,
+    **style: Any,
+) -> PlotResult:
+    """Path of the body-frame origin (Fig. 3.5 / 3.9 style for spatial swimmers).
+
+    Positions are drawn in body lengths (reference-link lengths, Eq. 3.21) when
+    ``body_lengths`` is true, else in metres (:func:`plot_path`); ``style`` goes to the
+    path's ``plot`` call (its label defaults to the gait's name)."""
+    p = traj.positions / (traj.chain.body_length if body_lengths else 1.0)
+    style.setdefault("label", traj.gait.name)
+    res = plot_path(p, ax=ax, unit="body lengths" if body_lengths else "m", **style)
+    res.axes[0].set_title(f"{traj.chain.name}: {traj.gait.name}, {traj.t[-1] - traj.t[0]:g} s")
+    return res

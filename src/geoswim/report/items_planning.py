@@ -20,6 +20,7 @@ from geoswim.kinematic.planning import (
     r_des,
     screw_direction,
 )
+from geoswim.kinematic.plot import plot_path
 from geoswim.kinematic.simulate import simulate_gait
 from geoswim.report.core import ItemResult
 from geoswim.report.stages import staged_item
@@ -213,19 +214,6 @@ def compute_fig3_9(quick: bool) -> xr.Dataset:
     )
 
 
-def _path3d(ax, p: np.ndarray, label: str) -> list:
-    """A 3D path in body lengths on cubic axes (as ``kinematic.plot.plot_trajectory``)."""
-    lines = ax.plot(p[:, 0], p[:, 1], p[:, 2], lw=0.8, label=label)
-    ax.scatter(*p[0], color="k", s=10)
-    span = np.ptp(p, axis=0).max() / 2 or 1.0
-    mid = (p.max(0) + p.min(0)) / 2
-    for setter, m in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), mid, strict=True):
-        setter(m - span, m + span)
-    for setter, c in zip((ax.set_xlabel, ax.set_ylabel, ax.set_zlabel), "xyz", strict=True):
-        setter(f"{c} [body lengths]")
-    return list(lines)
-
-
 def _fig3_9_rows(ds: xr.Dataset) -> dict:
     data: dict = {}
     screw = ds.screw_axis.values
@@ -252,10 +240,11 @@ def figures_fig3_9(ds: xr.Dataset) -> dict[str, PlotResult]:
 
     rows = _fig3_9_rows(ds)
     fig = plt.figure(figsize=(11, 5))
-    axes, lines = [], []
+    axes: list[Any] = []
+    lines: list[Any] = []
     for k, name in enumerate(SVD, 1):
         ax = fig.add_subplot(1, 2, k, projection="3d")
-        lines += _path3d(ax, ds.position.sel(svd=name).values, str(ds.attrs["gait"]))
+        lines += plot_path(ds.position.sel(svd=name).values, ax=ax, label=ds.attrs["gait"]).artists
         ax.set_title(
             f"{name} SVD: net motion {rows[name]['angle_to_XW_deg']:.1f} deg from X_W",
             fontsize=9,

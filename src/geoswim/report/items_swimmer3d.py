@@ -3,7 +3,7 @@ parts (:mod:`geoswim.report.stages`)."""
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 import xarray as xr
@@ -11,6 +11,7 @@ import xarray as xr
 from geoswim.core.plotting import PlotResult
 from geoswim.gaits import get_gait
 from geoswim.kinematic.bodies import swimmer3d
+from geoswim.kinematic.plot import plot_path
 from geoswim.kinematic.simulate import simulate_gait
 from geoswim.report.core import ItemResult
 from geoswim.report.stages import compare, staged_item
@@ -57,18 +58,12 @@ def figures_fig3_5(ds: xr.Dataset) -> dict[str, PlotResult]:
     import matplotlib.pyplot as plt
 
     fig = plt.figure(figsize=(11, 5))
-    axes, lines = [], []
+    axes: list[Any] = []
+    lines: list[Any] = []
     for k, d in enumerate(ds.drag.values, 1):
         ax = fig.add_subplot(1, 2, k, projection="3d")
         p = ds.position.sel(drag=d).values / ds.attrs["body_length_m"]
-        lines += ax.plot(p[:, 0], p[:, 1], p[:, 2], lw=0.8, label=ds.attrs["gait"])
-        ax.scatter(*p[0], color="k", s=10)
-        span = np.ptp(p, axis=0).max() / 2 or 1.0
-        mid = (p.max(0) + p.min(0)) / 2
-        for setter, m in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), mid, strict=True):
-            setter(m - span, m + span)
-        for setter, c in zip((ax.set_xlabel, ax.set_ylabel, ax.set_zlabel), "xyz", strict=True):
-            setter(f"{c} [body lengths]")
+        lines += plot_path(p, ax=ax, label=ds.attrs["gait"]).artists
         bl = float(ds.displacement_body_lengths.sel(drag=d))
         ax.set_title(f"drag = {d}: {bl:.2f} BL")
         axes.append(ax)
