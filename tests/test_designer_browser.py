@@ -105,6 +105,15 @@ def geoswim(*args: str, cwd: Path) -> dict:
     return json.loads(res.stdout)
 
 
+def _cli_says_what_the_page_says(pg, args: list[str], cwd: Path) -> None:
+    """``geoswim ARGS`` in ``cwd`` fails with exit 2 and the message the page shows."""
+    res = subprocess.run(
+        [*geoswim_command(), *args], capture_output=True, text=True, cwd=cwd, check=False
+    )
+    assert res.returncode == 2
+    assert res.stderr.strip() == "geoswim: error: " + pg.inner_text("#error").strip()
+
+
 def drag_handle(pg, index: int, dx: float, dy: float) -> None:
     """Drag handle ``index`` of the gait on the map by ``(dx, dy)`` pixels."""
     handles = [
@@ -194,15 +203,7 @@ def test_spline_gait_and_upload_messages(page, tmp_path):
     bad.write_text("period = -1.0\n[[alpha]]\noffset = 4.2\n[[alpha]]\noffset = 1.1\n")
     pg.set_input_files("#gait-file", str(bad))
     pg.wait_for_selector("#error:not([hidden])", timeout=30_000)
-    res = subprocess.run(
-        [*geoswim_command(), "simulate", "swimmer3d", "--gait-file", bad.name],
-        capture_output=True,
-        text=True,
-        cwd=tmp_path,
-        check=False,
-    )
-    assert res.returncode == 2
-    assert res.stderr.strip() == "geoswim: error: " + pg.inner_text("#error").strip()
+    _cli_says_what_the_page_says(pg, ["simulate", "swimmer3d", "--gait-file", bad.name], tmp_path)
 
 
 def test_magnetic_mode(page, tmp_path):
@@ -287,15 +288,7 @@ def test_magnetic_custom_fourier_field(page, tmp_path):
     data = tomllib.loads(field_file.read_text())
     data["cos"][0][0] = "abc"
     field_file.write_text(to_toml(data))
-    res = subprocess.run(
-        [*geoswim_command(), "run", own.name],
-        capture_output=True,
-        text=True,
-        cwd=tmp_path,
-        check=False,
-    )
-    assert res.returncode == 2
-    assert res.stderr.strip() == "geoswim: error: " + pg.inner_text("#error").strip()
+    _cli_says_what_the_page_says(pg, ["run", own.name], tmp_path)
 
 
 @pytest.mark.parametrize("width", [390, 1280])

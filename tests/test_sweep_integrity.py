@@ -284,6 +284,16 @@ def _alive(pid: int) -> bool:
     return state not in ("Z", "X")
 
 
+def _kill_driver_then_workers_end(driver: subprocess.Popen, workers: list[int], sig: int) -> None:
+    """Send ``sig`` to the sweep's driver; its ``workers`` must be gone within 10 s."""
+    os.kill(driver.pid, sig)
+    driver.wait(timeout=30)
+    deadline = time.monotonic() + 10
+    while any(_alive(w) for w in workers) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert not any(_alive(w) for w in workers)
+
+
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
 @pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGTERM])
 def test_pool_workers_end_with_their_driver(tmp_path, sig):
@@ -310,12 +320,7 @@ def test_pool_workers_end_with_their_driver(tmp_path, sig):
         "numba" in Path(f"/proc/{w}/maps").read_text(errors="replace") for w in workers
     ):
         time.sleep(0.2)
-    os.kill(driver.pid, sig)
-    driver.wait(timeout=30)
-    deadline = time.monotonic() + 10
-    while any(_alive(w) for w in workers) and time.monotonic() < deadline:
-        time.sleep(0.1)
-    assert not any(_alive(w) for w in workers)
+    _kill_driver_then_workers_end(driver, workers, sig)
 
 
 @pytest.mark.slow  # a LocalCluster takes a minute to start on a loaded machine
@@ -343,9 +348,4 @@ def test_dask_workers_end_with_their_driver(tmp_path, sig):
             break
         time.sleep(0.2)
     assert len(workers) == 2, "the cluster did not start"
-    os.kill(driver.pid, sig)
-    driver.wait(timeout=30)
-    deadline = time.monotonic() + 10
-    while any(_alive(w) for w in workers) and time.monotonic() < deadline:
-        time.sleep(0.1)
-    assert not any(_alive(w) for w in workers)
+    _kill_driver_then_workers_end(driver, workers, sig)
