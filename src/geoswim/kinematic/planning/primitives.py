@@ -68,7 +68,12 @@ DESIGNED_GAITS: dict[str, FourierGait] = {
 #: 1e-3 rad and 1e-3 link lengths per cycle; coefficients rounded to 8 decimals):
 #: ``direction="y"`` (the largest of the three body-axis translations), ``"theta_x"`` and
 #: ``"theta_z"``.  The optimiser found no pure rotation about the long axis y within the
-#: bounds that beats the thesis's ``rotate-y``, which stays the roll primitive.
+#: bounds that beats the thesis's ``rotate-y``, which stays the roll primitive.  These were
+#: found by an earlier version of the optimiser, which measured the motion in the body frame
+#: at the start of the cycle (today's measures it in the mean body frame, which does not
+#: depend on where the cycle starts, and re-running it gives other coefficients); they are
+#: kept as stored because the planners' results and their tests are computed from them, and
+#: their leakage is checked by :func:`calibrate` like every primitive's.
 OPTIMISED_GAITS: dict[str, FourierGait] = {
     "translation-y-optimal": FourierGait(
         np.array([5.18680651, 0.21052927]),
