@@ -73,7 +73,7 @@ DESIGNED_GAITS: dict[str, FourierGait] = {
 #: at the start of the cycle (today's measures it in the mean body frame, which does not
 #: depend on where the cycle starts, and re-running it gives other coefficients); they are
 #: kept as stored because the planners' results and their tests are computed from them, and
-#: their leakage is checked by :func:`calibrate` like every primitive's.
+#: :func:`calibrate` measures their net motion and leakage as it does every primitive's.
 OPTIMISED_GAITS: dict[str, FourierGait] = {
     "translation-y-optimal": FourierGait(
         np.array([5.18680651, 0.21052927]),
