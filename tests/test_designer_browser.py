@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from browser_support import Server, assert_no_horizontal_overflow, geoswim_command, launch_browser
+from browser_support import Server, assert_no_horizontal_overflow, geoswim_command
 from geoswim.config import load_config
 from geoswim.designer.files import to_toml
 from geoswim.gaits import load_gait
@@ -25,14 +25,6 @@ from geoswim.kinematic.metric import evaluate_gait
 from geoswim.kinematic.simulate import simulate_gait
 
 SHOTS = os.environ.get("GEOSWIM_SCREENSHOTS")  # a folder to keep the screenshots in
-
-
-@pytest.fixture(scope="module")
-def browser():
-    pw, browser = launch_browser()
-    yield browser
-    browser.close()
-    pw.stop()
 
 
 @pytest.fixture(scope="module")

@@ -102,16 +102,6 @@ def test_quick_run_within_budget(report):
     )
 
 
-@pytest.fixture(scope="module")
-def browser():
-    from browser_support import launch_browser
-
-    pw, browser = launch_browser()
-    yield browser
-    browser.close()
-    pw.stop()
-
-
 @pytest.mark.parametrize("width", [1280, 390])
 def test_real_report_page_fits_and_every_image_loads(report, browser, width):
     from test_report_page import check_page

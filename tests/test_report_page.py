@@ -12,7 +12,6 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from browser_support import launch_browser
 from geoswim.core.plotting import PlotResult
 from geoswim.report import ITEMS, MISSING, ItemResult, reproduce, staged_item
 from geoswim.report.page import summary_counts
@@ -90,14 +89,6 @@ def report(tmp_path_factory):
         for n in names:
             ITEMS.pop(n, None)
     return out, summary
-
-
-@pytest.fixture(scope="module")
-def browser():
-    pw, browser = launch_browser()
-    yield browser
-    browser.close()
-    pw.stop()
 
 
 def check_page(browser, index: Path, width: int, shot: Path | None = None) -> dict:
