@@ -15,6 +15,8 @@ Importing this module imports numba; every function is cached on disk (``cache=T
 from __future__ import annotations
 
 import math
+
+import numpy as np
 from typing import Any
 
 from geoswim.core.jit import njit
@@ -28,9 +30,10 @@ SERIES_BELOW = 1e-4
 
 @njit(cache=True)
 def rotation_about(ax: Any, phi: float, Rm: Any) -> None:
-    """``Rm = I + sin(phi) K + (1 - cos(phi)) K^2`` for the unit axis ``ax`` (``K = [ax]_x``)."""
-    s = math.sin(phi)
-    c1 = 1.0 - math.cos(phi)
+    """``Rm = I + sin(phi) K + (1 - cos(phi)) K^2`` for the unit axis ``ax`` (``K = [ax]_x``);
+    complex ``phi`` (and ``Rm``) for the complex step."""
+    s = np.sin(phi)
+    c1 = 1.0 - np.cos(phi)
     x, y, z = ax[0], ax[1], ax[2]
     Rm[0, 0] = 1.0 - c1 * (y * y + z * z)
     Rm[1, 1] = 1.0 - c1 * (x * x + z * z)

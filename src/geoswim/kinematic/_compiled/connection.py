@@ -244,11 +244,12 @@ def chain_fields(chains):
 
 @njit(cache=True, parallel=True)
 def _connection_many(chains, alpha, ci, wsize, out):
-    """``out[b] = A(alpha[b])`` of chain ``ci[b]``, in parallel."""
+    """``out[b] = A(alpha[b])`` of chain ``ci[b]``, in parallel (complex ``alpha`` and
+    ``out`` for the complex step)."""
     L, e, axes, offs, res, eta, ref, planar = chain_fields(chains)
     for b in prange(alpha.shape[0]):
         c = ci[b]
-        W = np.empty(wsize)
+        W = np.empty(wsize, dtype=out.dtype)
         chain_connection(
             alpha[b], L[c], e[c], axes[c], offs[c], res[c], eta[c], ref, planar, out[b], W
         )
@@ -256,15 +257,17 @@ def _connection_many(chains, alpha, ci, wsize, out):
 
 def local_connection(chain: PackableChain | ChainArrays, alpha: ArrayLike) -> Array:
     """``A(alpha)`` compiled; same shape and meaning as :func:`geoswim.kinematic.connection.
-    local_connection`: ``(..., group_dim, n_joints)`` with ``xi = -A alpha_dot``."""
+    local_connection`: ``(..., group_dim, n_joints)`` with ``xi = -A alpha_dot``.  Complex
+    ``alpha`` gives complex ``A``, analytic in it: the complex step
+    (:mod:`geoswim.core.calculus`) differentiates it exactly."""
     ca = check_chains(chain) if isinstance(chain, tuple) else ChainArrays.pack(chain)
-    a = np.asarray(alpha, dtype=float)
+    a = np.asarray(alpha, dtype=complex if np.iscomplexobj(alpha) else float)
     nj = ca.offsets.shape[1]
     if a.shape[-1:] != (nj,):
         raise GeoswimError(f"the chain has {nj} shape variables, got shape {a.shape}")
     flat = np.ascontiguousarray(a.reshape(-1, nj))
     d = ca.group_dim
-    out = np.empty((flat.shape[0], d, nj))
+    out = np.empty((flat.shape[0], d, nj), dtype=a.dtype)
     ci = np.zeros(flat.shape[0], dtype=np.int64)
     _connection_many(ca, flat, ci, work_size(ca.lengths.shape[1]), out)
     return out.reshape(*a.shape[:-1], d, nj)

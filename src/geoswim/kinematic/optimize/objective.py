@@ -25,9 +25,9 @@ nodes,
     d xi / d p = -(dA/dalpha . B p') alpha_dot - A B',                               (O.1)
 
 with ``dA/dalpha`` by the complex step through the connection
-(:func:`geoswim.kinematic.connection.local_connection`; the real part of the same call is
-``A``); value-only evaluations use the compiled connection
-(:mod:`geoswim.kinematic.compiled`, equal to rounding).  The poses' tangents are those of
+(the compiled :func:`geoswim.kinematic.compiled.local_connection`, complex-safe, or
+:func:`geoswim.kinematic.connection.local_connection` for interacting drag; the real part of
+the same call is ``A``).  The poses' tangents are those of
 :mod:`.reconstruction`, ``g^-1 dg = Ad_{g^-1}`` of the last, and the polar factor's tangent
 that of :func:`~geoswim.core.lie.nearest_rotation`.  The rotation vector's derivative is
 ``dw = J_r(w)^-1 (R^T dR)^vee`` and the path length's
@@ -121,14 +121,15 @@ class GaitObjective(ShapeConstraints):
         self._group = SE2 if self.chain.planar else SE3
         self._init_shapes()
         self._build_leak_constraints()
-        # the compiled connection for value-only evaluations (isolated links); the gradient
-        # path complex-steps the NumPy one, which gives A as its real part
+        # the compiled connection (isolated links), complex-stepped for the gradient, which
+        # gives A as its real part
         self._packed = (
             None if isinstance(self.chain.drag, InteractingDrag) else ChainArrays.pack(self.chain)
         )
 
     def _connection(self, alpha: Array) -> Array:
-        """``A(alpha)`` at the quadrature shapes, compiled where the drag allows."""
+        """``A(alpha)`` at the quadrature shapes (complex ``alpha`` for the complex step),
+        compiled where the drag allows."""
         if self._packed is None:
             return local_connection(self.chain, alpha, check=False)
         return compiled_connection(self._packed, alpha)
@@ -162,9 +163,7 @@ class GaitObjective(ShapeConstraints):
         # (t, G, nj); validity is a constraint.  With the gradient, A is the real part of the
         # complex-step evaluation that gives dA/dalpha (exact in double precision)
         if gradient:
-            A, dA = complex_step_value_and_jacobian(
-                lambda a: local_connection(chain, a, check=False), alpha
-            )
+            A, dA = complex_step_value_and_jacobian(self._connection, alpha)
         else:
             A = self._connection(alpha)
         xi = -np.einsum("tgj,tj->tg", A, adot)

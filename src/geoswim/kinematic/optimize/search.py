@@ -46,7 +46,7 @@ from geoswim.kinematic.optimize.objective import GaitObjective, directions
 from geoswim.kinematic.optimize.result import GaitOptimum
 from geoswim.kinematic.optimize.starts import align_phase, block_start, two_lobe_starts
 
-__all__ = ["MAX_BOUND", "PURE_TOLERANCE", "optimize_gait"]
+__all__ = ["MAX_BOUND", "PURE_TOLERANCE", "optimize_gait", "same_loop"]
 
 Array = NDArray[np.float64]
 
@@ -76,6 +76,22 @@ def _single_threaded() -> Iterator[None]:
 #: Largest finite leakage bound (per cycle, rad or length units): beyond it nothing is bounded.
 MAX_BOUND = 1e6
 MIN_BOUND = 1e-12  # below the round-off of a reconstructed cycle a bound cannot be checked
+
+
+#: Samples per cycle on which two loops are compared (:func:`same_loop`).
+LOOP_SAMPLES = 512
+#: RMS distance [rad] below which two loops, shifted in phase, are the same.
+SAME_LOOP_RMS = 0.05
+
+
+def same_loop(a: Array, b: Array, tol: float = SAME_LOOP_RMS) -> bool:
+    """Whether the loops sampled uniformly as ``a`` and ``b`` (S, n_joints) are the same loop
+    started at another phase: ``min_s sqrt(mean_t |a_t - b_(t+s)|^2) < tol``, the cross
+    terms for every shift ``s`` at once by the FFT."""
+    fa, fb = np.fft.rfft(a, axis=0), np.fft.rfft(b, axis=0)
+    corr = np.fft.irfft(np.conj(fa) * fb, n=a.shape[0], axis=0).sum(axis=1)
+    d2 = float(np.sum(a * a) + np.sum(b * b) - 2 * corr.max()) / a.shape[0]
+    return d2 < tol**2
 
 
 def _bound(name: str, value: float | None) -> float | None:
@@ -247,6 +263,25 @@ def optimize_gait(
         return None
 
     stages = (100.0, 10.0, 1.0) if problem.leak_constraints else (1.0,)
+    # the loops where earlier runs ended their first stage, with whether they were free
+    basins: list[tuple[int, Array, bool]] = []
+    basis_t = problem.basis.period * np.arange(LOOP_SAMPLES) / LOOP_SAMPLES
+
+    def loop_of(p: Array) -> Array:
+        return problem.basis(basis_t)[0] @ p.reshape(chain.n_joints, -1).T
+
+    def stop_reason(k: int, i: int, x: Array, free: bool) -> str | None:
+        """Why the run of start ``k`` ends after stage ``i`` (module docstring), or None."""
+        v = float(problem.value(x))
+        if leader and v < leader[0][0]:
+            return "below_best"
+        if i == 0:
+            a = loop_of(x)
+            for j, q, was_free in basins:
+                if was_free == free and same_loop(a, q):
+                    return f"same_as_start_{j}"
+            basins.append((k, a, free))
+        return None
 
     def refine(k: int, p0: Array, free: bool) -> None:
         """SLSQP from ``p0`` through the continuation ``stages`` (``free``: without the
@@ -265,8 +300,8 @@ def optimize_gait(
             if callback is not None and callback(len(history), v, problem.gait(xk), top):
                 raise _Cancelled
 
-        x, message = p0, ""
-        for scale in stages:  # continuation: relaxed leakage bounds first
+        x, message, stopped = p0, "", None
+        for i, scale in enumerate(stages):  # continuation: relaxed leakage bounds first
             problem.leak_scale = scale
             # relaxed bounds at half the steps (finding the basin), the tight ones at twice
             # (the leakage resolved well below its bound)
@@ -279,9 +314,13 @@ def optimize_gait(
                 bounds=problem.bounds(),
                 method="SLSQP",
                 callback=cb,
-                options={"maxiter": max_iterations, "ftol": 1e-8},
+                options={"maxiter": max_iterations, "ftol": 1e-6 if scale > 1 else 1e-8},
             )
             x, message = res.x, str(res.message)
+            if i < len(stages) - 1:
+                stopped = stop_reason(k, i, x, free)
+                if stopped is not None:
+                    break
         v = float(problem.value(x))
         consider(x, v, free)
         runs.append(
@@ -291,6 +330,7 @@ def optimize_gait(
                 "iterations": it[0],
                 "feasible": feasible(x, True, free),
                 "star_shaped": not free,
+                "stopped": stopped,
                 "gait": problem.gait(x, f"start {k}" + (" (free)" if free else "")),
                 "message": message,
             }
@@ -306,9 +346,9 @@ def optimize_gait(
             if problem.value(p0) < 0:  # run the loop backwards: the sign of the motion flips
                 p0 = problem.params_of(problem.gait(p0).reversed())
             try:
-                refine(k, p0, False)
-                for q in two_lobe_starts(problem, k):  # both senses, not star-shaped
+                for q in two_lobe_starts(problem, seed, k):  # both senses, not star-shaped
                     refine(k, q, True)
+                refine(k, p0, False)
             except _Cancelled:
                 cancelled = True
                 break

@@ -30,6 +30,7 @@ __all__ = [
     "block_start",
     "canonical_loops",
     "random_start",
+    "two_lobe",
     "two_lobe_starts",
 ]
 
@@ -39,6 +40,8 @@ BLOCK = 12
 COARSE_STEPS = 16
 #: Blocks over which the canonical loops are spread.
 LIBRARY_BLOCKS = 4
+#: Directions of the canonical two-lobe loops' lobes: both diagonals and both axes.
+TWO_LOBE_AXES = (np.pi / 4, -np.pi / 4, 0.0, np.pi / 2)
 
 Array = NDArray[np.float64]
 
@@ -141,10 +144,8 @@ def canonical_loops(problem: GaitObjective) -> list[Array]:
         (s * np.sign(cos) * np.sqrt(np.abs(cos)), s * np.sign(sin) * np.sqrt(np.abs(sin)))
         for s in (0.6, 0.9)
     ]
-    for phi0 in (np.pi / 4, -np.pi / 4, 0.0, np.pi / 2):
-        r = 0.95 * (0.25 + 0.75 * np.cos(phi - phi0) ** 2)
-        uv.append((r * cos, r * sin))
-    return [c + w * np.column_stack(loop) for loop in uv]
+    out = [c + w * np.column_stack(loop) for loop in uv]
+    return out + [two_lobe(problem, phi0, 0.25, 0.95) for phi0 in TWO_LOBE_AXES]
 
 
 def _shrunk(problem: GaitObjective, p: Array, free: bool = False) -> Array | None:
@@ -164,18 +165,37 @@ def _shrunk(problem: GaitObjective, p: Array, free: bool = False) -> Array | Non
     return None
 
 
-def two_lobe_starts(problem: GaitObjective, block: int) -> list[Array]:
-    """The free starts of block ``block`` (displacement objectives of two joints, blocks
-    ``0 .. 3``): its two-lobe canonical loop (:func:`canonical_loops`; pinched along a
-    diagonal or an axis) run in both senses, for refinement without the star-shape
-    constraint.  From the sense that first moves backwards SLSQP can pull the lobes into
-    the corners of the box where the curvature changes sign and cross the loop over, lobes
-    turning against the middle: a loop that is not star-shaped about its mean shape (the
-    two-lobe "dumbbell" family of Raz and Avron 2007)."""
-    if problem.chain.n_joints != 2 or problem.objective == "efficiency" or block >= 4:
+def two_lobe(problem: GaitObjective, phi0: float, pinch: float, size: float) -> Array:
+    """Shape samples (256, 2) of a two-lobe loop pinched at the centre ``c`` of the joint box
+    (half-widths ``w``): ``c + w r (cos phi, sin phi)``, ``r = size (pinch + (1 - pinch)
+    cos^2(phi - phi0))``, its lobes along ``phi0``."""
+    lim = problem._lim
+    c, w = lim.mean(axis=1), (lim[:, 1] - lim[:, 0]) / 2
+    phi = 2 * np.pi * np.arange(256) / 256
+    r = size * (pinch + (1 - pinch) * np.cos(phi - phi0) ** 2)
+    return c + w * np.column_stack([r * np.cos(phi), r * np.sin(phi)])
+
+
+def two_lobe_starts(problem: GaitObjective, seed: int, block: int) -> list[Array]:
+    """The free starts of block ``block`` (displacement objectives of two joints): a two-lobe
+    loop (:func:`two_lobe`) run in both senses, for refinement without the star-shape
+    constraint.  Blocks ``0 .. 3`` take the canonical ones (:func:`canonical_loops`: pinch
+    0.25, size 0.95, along both diagonals and both axes); later blocks draw ``phi0`` in
+    ``[0, pi)``, the pinch in ``[0.1, 0.5]`` and the size in ``[0.75, 0.95]`` from a generator
+    seeded by ``(seed, block, 1)``.  From the sense that first moves backwards SLSQP can pull
+    the lobes into the corners of the box where the curvature changes sign and cross the loop
+    over, lobes turning against the middle: a loop that is not star-shaped about its mean
+    shape (the two-lobe "dumbbell" family of Raz and Avron 2007)."""
+    if problem.chain.n_joints != 2 or problem.objective == "efficiency":
         return []
+    if block < LIBRARY_BLOCKS:
+        loop = canonical_loops(problem)[-LIBRARY_BLOCKS + block]
+    else:
+        rng = np.random.default_rng([seed, block, 1])
+        loop = two_lobe(
+            problem, rng.uniform(0, np.pi), rng.uniform(0.1, 0.5), rng.uniform(0.75, 0.95)
+        )
     t = problem.basis.period * np.arange(256) / 256
-    loop = canonical_loops(problem)[-4 + block]
     out = [_shrunk(problem, problem.params_of_samples(t, a), free=True) for a in (loop, loop[::-1])]
     return [q for q in out if q is not None]
 
