@@ -43,6 +43,12 @@ def register(app: typer.Typer, magnetic_app: typer.Typer) -> None:
         basis: str = typer.Option("fourier", "--basis", help="fourier or spline"),
         starts: int = typer.Option(8, "--starts", help="seeded random starts"),
         seed: int = typer.Option(0, "--seed", help="seed of the starts"),
+        workers: int = typer.Option(
+            1,
+            "--workers",
+            help="processes for the runs' first stages (the same optimum, to the last bit, "
+            "for every count; 2 on a 2-core machine)",
+        ),
         max_rotation: float | None = typer.Option(
             None,
             "--max-rotation",
@@ -115,6 +121,7 @@ def register(app: typer.Typer, magnetic_app: typer.Typer) -> None:
             max_translation=trans,
             joint_limits=None if joint_limits is None else [joint_limits] * chain.n_joints,
             length_unit=unit,
+            workers=workers,
         )
         save_gait(res.gait, out)
         summary = {**res.summary(), "gait_file": str(out)}

@@ -285,7 +285,10 @@ class ShapeConstraints:
         u = (self._Bs - self._Bs.mean(axis=0)) @ P.T
         v = self._dBs @ P.T
         cross = (u[:, :-1] * v[:, 1:] - u[:, 1:] * v[:, :-1]).mean(axis=0)
-        self.orientation = np.where(cross >= 0, 1.0, -1.0)
+        sense = np.where(cross >= 0, 1.0, -1.0)
+        if not np.array_equal(sense, self.orientation):
+            self._cons_cache = {}  # the star-shape values depend on the sense
+        self.orientation = sense
 
     def winds_once(self, p: Array, free: bool = False) -> bool:
         """Whether the loop ``p`` goes once around: the projection onto every pair of

@@ -31,7 +31,6 @@ from typing import Any, cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.optimize import minimize
 from threadpoolctl import threadpool_limits
 
 from geoswim.core import budget
@@ -43,7 +42,9 @@ from geoswim.kinematic.bodies import LinkChain
 from geoswim.kinematic.optimize.basis import Basis, fourier_params
 from geoswim.kinematic.optimize.constraints import JOINT_MARGIN
 from geoswim.kinematic.optimize.objective import GaitObjective, directions
+from geoswim.kinematic.optimize.parallel import first_stages
 from geoswim.kinematic.optimize.result import GaitOptimum
+from geoswim.kinematic.optimize.stage import Iterate, StageOne, run_stage, set_stage, stages_of
 from geoswim.kinematic.optimize.starts import align_phase, block_start, two_lobe_starts
 
 __all__ = ["MAX_BOUND", "PURE_TOLERANCE", "optimize_gait", "same_loop"]
@@ -78,6 +79,8 @@ MAX_BOUND = 1e6
 MIN_BOUND = 1e-12  # below the round-off of a reconstructed cycle a bound cannot be checked
 
 
+#: Most worker processes of one search.
+MAX_WORKERS = 64
 #: Samples per cycle on which two loops are compared (:func:`same_loop`).
 LOOP_SAMPLES = 512
 #: RMS distance [rad] below which two loops, shifted in phase, are the same.
@@ -151,6 +154,7 @@ def optimize_gait(
     length_unit: LengthUnit = "link",
     steps_per_cycle: int | None = None,
     max_iterations: int = 200,
+    workers: int = 1,
 ) -> GaitOptimum:
     """Maximise the net motion per cycle along ``direction`` (``"displacement"``) or it over
     the metric path length (``"efficiency"``) over gaits of ``order`` harmonics (Fourier) or
@@ -180,6 +184,7 @@ def optimize_gait(
     starts = integer("starts", starts, minimum=1)
     seed = integer("seed", seed, minimum=0)
     max_iterations = integer("max_iterations", max_iterations, minimum=1)
+    workers = integer("workers", workers, minimum=1, maximum=MAX_WORKERS)
     if initial is not None and getattr(initial, "n", None) != chain.n_joints:
         raise GeoswimError(f"initial gait must have {chain.n_joints} shape variables")
     steps = integer(
@@ -201,18 +206,19 @@ def optimize_gait(
         max_translation = PURE_TOLERANCE  # along the direction only; spatial turn: pure
     max_rotation = _bound("max_rotation", max_rotation)
     max_translation = _bound("max_translation", max_translation)
-    problem = GaitObjective(
-        chain,
-        Basis(basis, order, 1.0),
-        objective,
-        comp,
-        steps,
-        length_unit=length_unit,
-        max_rotation=max_rotation,
-        max_translation=max_translation,
-        joint_limits=_limits(chain, joint_limits),
-        metric=power_metric,
-    )
+    spec: dict[str, Any] = {
+        "chain": chain,
+        "basis": Basis(basis, order, 1.0),
+        "objective": objective,
+        "component": comp,
+        "steps": steps,
+        "length_unit": length_unit,
+        "max_rotation": max_rotation,
+        "max_translation": max_translation,
+        "joint_limits": _limits(chain, joint_limits),
+        "metric": power_metric,
+    }
+    problem = GaitObjective(**spec)
     t0 = time.perf_counter()
     history: list[dict[str, Any]] = []
     runs: list[dict[str, Any]] = []
@@ -235,11 +241,10 @@ def optimize_gait(
 
     leader: list[tuple[float, Array]] = []  # the best kept point within the bounds so far
 
-    def consider(p: Array, value: float, free: bool) -> None:
-        ok = problem.leak_ok(p)
-        kept.append((value, ok, p.copy(), free))
-        if ok and (not leader or value > leader[0][0]) and problem.violation(p, free) <= tol:
-            leader[:] = [(value, p.copy())]
+    def consider(it: Iterate, free: bool) -> None:
+        kept.append((it.value, it.leak_ok, it.p, free))
+        if it.leak_ok and (not leader or it.value > leader[0][0]) and it.violation <= tol:
+            leader[:] = [(it.value, it.p)]
 
     def reported_leak_ok(p: Array) -> bool:
         """The leakage bounds met by the numbers the result reports (``evaluate_gait``)."""
@@ -262,13 +267,10 @@ def optimize_gait(
                 return p, free
         return None
 
-    stages = (100.0, 10.0, 1.0) if problem.leak_constraints else (1.0,)
+    stages = stages_of(problem)
     # the loops where earlier runs ended their first stage, with whether they were free
     basins: list[tuple[int, Array, bool]] = []
     basis_t = problem.basis.period * np.arange(LOOP_SAMPLES) / LOOP_SAMPLES
-
-    def loop_of(p: Array) -> Array:
-        return problem.basis(basis_t)[0] @ p.reshape(chain.n_joints, -1).T
 
     def stop_reason(k: int, i: int, x: Array, free: bool) -> str | None:
         """Why the run of start ``k`` ends after stage ``i`` (module docstring), or None."""
@@ -276,53 +278,59 @@ def optimize_gait(
         if leader and v < leader[0][0]:
             return "below_best"
         if i == 0:
-            a = loop_of(x)
+            a = problem.basis(basis_t)[0] @ x.reshape(chain.n_joints, -1).T
             for j, q, was_free in basins:
                 if was_free == free and same_loop(a, q):
                     return f"same_as_start_{j}"
             basins.append((k, a, free))
         return None
 
-    def refine(k: int, p0: Array, free: bool) -> None:
+    def refine(k: int, p0: Array, free: bool, first: StageOne | None) -> None:
         """SLSQP from ``p0`` through the continuation ``stages`` (``free``: without the
-        star-shape constraint), every iterate kept; raises ``_Cancelled`` on request."""
-        problem.orient(p0)
-        consider(p0, float(problem.value(p0)), free)
+        star-shape constraint), every iterate kept, the first stage replayed from ``first``
+        where the workers computed it; raises ``_Cancelled`` on request."""
         it = [0]
-        cons = problem.free_constraints if free else problem.constraints
 
-        def cb(xk: Array) -> None:
+        def keep(r: Iterate) -> None:
             it[0] += 1
-            v = float(problem.value(xk))
-            history.append({"start": k, "iteration": it[0], "value": v})
-            consider(xk, v, free)
+            history.append({"start": k, "iteration": it[0], "value": r.value})
+            consider(r, free)
             top = (leader[0][0], problem.gait(leader[0][1])) if leader else None
-            if callback is not None and callback(len(history), v, problem.gait(xk), top):
+            if callback is not None and callback(
+                len(history), r.value, problem.gait(r.p), top
+            ):
                 raise _Cancelled
 
-        x, message, stopped = p0, "", None
+        if first is None:  # serial: the first stage here, as stage.first_stage does it
+            problem.orient(p0)
+            set_stage(problem, steps, stages[0])
+            consider(Iterate.at(problem, p0, free), free)
+            x, message = run_stage(
+                problem, p0, free, stages[0], steps, max_iterations,
+                lambda xk: keep(Iterate.at(problem, xk, free)),
+            )  # fmt: skip
+        else:
+            problem.orient(p0)
+            set_stage(problem, steps, stages[0])
+            consider(first.iterates[0], free)
+            for r in first.iterates[1:]:
+                keep(r)
+            x, message = first.x, first.message
+            problem.n_simulations += first.n_simulations
+            problem.n_gradients += first.n_gradients
+        stopped = None
         for i, scale in enumerate(stages):  # continuation: relaxed leakage bounds first
-            problem.leak_scale = scale
-            # relaxed bounds at half the steps (finding the basin), the tight ones at twice
-            # (the leakage resolved well below its bound)
-            problem.set_steps(steps // 2 if scale > 1 else 2 * steps if len(stages) > 1 else steps)
-            res = minimize(
-                lambda p: -problem.value(p),
-                x,
-                jac=lambda p: -problem.value(p, True)[1],
-                constraints=cons,
-                bounds=problem.bounds(),
-                method="SLSQP",
-                callback=cb,
-                options={"maxiter": max_iterations, "ftol": 1e-6 if scale > 1 else 1e-8},
-            )
-            x, message = res.x, str(res.message)
+            if i:
+                x, message = run_stage(
+                    problem, x, free, scale, steps, max_iterations,
+                    lambda xk: keep(Iterate.at(problem, xk, free)),
+                )  # fmt: skip
             if i < len(stages) - 1:
                 stopped = stop_reason(k, i, x, free)
                 if stopped is not None:
                     break
         v = float(problem.value(x))
-        consider(x, v, free)
+        consider(Iterate.at(problem, x, free, v), free)
         runs.append(
             {
                 "start": k,
@@ -338,6 +346,7 @@ def optimize_gait(
 
     # small dense algebra: threads only contend; the limit ends with the block, however it ends
     with _single_threaded():
+        jobs: list[tuple[int, Array, bool]] = []
         for k in range(starts):
             if k == 0 and initial is not None:
                 p0 = problem.params_of(initial)
@@ -345,13 +354,17 @@ def optimize_gait(
                 p0 = block_start(problem, seed, k)  # nested: see geoswim...optimize.starts
             if problem.value(p0) < 0:  # run the loop backwards: the sign of the motion flips
                 p0 = problem.params_of(problem.gait(p0).reversed())
-            try:
-                for q in two_lobe_starts(problem, seed, k):  # both senses, not star-shaped
-                    refine(k, q, True)
-                refine(k, p0, False)
-            except _Cancelled:
-                cancelled = True
-                break
+            # both senses of the block's two-lobe loop, not star-shaped, then the start
+            jobs += [(k, q, True) for q in two_lobe_starts(problem, seed, k)] + [(k, p0, False)]
+        firsts: list[Callable[[], StageOne] | None] = [None] * len(jobs)
+        if workers > 1 and callback is None:
+            firsts = list(first_stages(spec, [(q, f) for _, q, f in jobs], steps, max_iterations,
+                                       workers))  # fmt: skip
+        try:
+            for (k, q, free), first in zip(jobs, firsts):
+                refine(k, q, free, None if first is None else first())
+        except _Cancelled:
+            cancelled = True
         found = pick(leak=True)
         if found is None and cancelled:  # before the leakage bounds were met: reported
             found = pick(leak=False)
