@@ -16,7 +16,11 @@
   for, the roll coefficient halved and doubled, and the thesis's printed drag.
 
 .venv/bin/python benchmarks/optimize_gait.py [--scipy] [--seeds 20] [--case CASE] [--primitives]
-    [--leakage] [--two-lobe]
+    [--leakage] [--two-lobe] [--workers 2]
+
+Times are wall and CPU seconds; the CPU is the main process's only (the workers' first stages
+are not in it), so with ``--workers 2`` the wall time is the one to read; ``--workers 1``
+gives the serial search (the same optima, bit for bit).
 (writes benchmarks/results/optimize_gait.json)
 """
 
@@ -56,10 +60,14 @@ PURCELL = {
 }
 
 
+WORKERS = [2]  # --workers: processes for the runs' first stages (the optimum is the same)
+
+
 def _purcell(seed: int, kw: dict[str, Any]) -> Any:
     return optimize_gait(
-        purcell(1 / 3), order=ORDER, starts=STARTS, seed=seed, length_unit="total", **kw
-    )
+        purcell(1 / 3), order=ORDER, starts=STARTS, seed=seed, length_unit="total",
+        workers=WORKERS[0], **kw,
+    )  # fmt: skip
 
 
 def _timed(fun: Any) -> tuple[Any, float, float, float]:
@@ -82,6 +90,7 @@ def _record(res: Any, wall: float, cpu: float, load: float, seed: int) -> dict[s
         "sin": g.sin,
         "wall_s": wall,
         "cpu_s": cpu,
+        "workers": WORKERS[0],
         "load_1min_before": load,
         "n_simulations": res.n_simulations,
         "n_gradients": res.n_gradients,
@@ -184,7 +193,9 @@ def main() -> None:
     ap.add_argument("--two-lobe", action="store_true", help="the issue's SciPy route, alone")
     ap.add_argument("--case", choices=sorted(PURCELL), help="only this Purcell case")
     ap.add_argument("--leakage", action="store_true", help="only the stored primitives' leakage")
+    ap.add_argument("--workers", type=int, default=2, help="optimize_gait's worker processes")
     args = ap.parse_args()
+    WORKERS[0] = args.workers
     out: dict[str, Any] = {}
     cases = {k: v for k, v in PURCELL.items() if args.case in (None, k)}
     alone = (args.leakage or args.two_lobe) and not args.primitives
@@ -215,7 +226,9 @@ def main() -> None:
         chain = swimmer3d()
         for d in directions(chain):
             res, wall, cpu, load = _timed(
-                lambda d=d: optimize_gait(chain, direction=d, order=ORDER, starts=STARTS, seed=SEED)
+                lambda d=d: optimize_gait(
+                    chain, direction=d, order=ORDER, starts=STARTS, seed=SEED, workers=args.workers
+                )
             )
             key = f"swimmer3d_{d}"
             out[key] = _record(res, wall, cpu, load, SEED)

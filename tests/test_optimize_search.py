@@ -117,8 +117,6 @@ def test_workers_in_a_script_without_a_main_guard_is_a_clear_error(tmp_path):
             """
         )
     )
-    run = subprocess.run(
-        [sys.executable, str(script)], capture_output=True, text=True, timeout=300
-    )
+    run = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=300)
     assert run.returncode != 0
     assert "__name__ == '__main__'" in run.stderr

@@ -15,9 +15,9 @@ Importing this module imports numba; every function is cached on disk (``cache=T
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
-from typing import Any
 
 from geoswim.core.jit import njit
 

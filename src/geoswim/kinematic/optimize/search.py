@@ -1,13 +1,27 @@
 """The optimiser's search: :func:`optimize_gait`.
 
-Starts are seeded travelling waves (:func:`~.starts.random_start`) shrunk until valid, so
-results are deterministic; each is refined by SLSQP with the exact gradients of
-:mod:`.objective` under the constraints of :mod:`.constraints`, the leakage bounds relaxed
-first and tightened in stages (continuation).  For displacement objectives of two joints,
-blocks 0-3 also refine their two-lobe canonical loop in both senses without the star-shape
-constraint (:func:`~.starts.two_lobe_starts`): loops that cross themselves, lobes turning
-against the middle, once around every point (:func:`~.winding.max_winding`); in Purcell's
-GSP-like box they reach twice the best star-shaped loop.  The best feasible optimum wins.  A planar
+Starts come in nested blocks (:func:`~.starts.block_start`: canonical loops and seeded random
+travelling waves, screened), so results are deterministic; each is refined by SLSQP with the
+exact gradients of :mod:`.objective` under the constraints of :mod:`.constraints`, the
+leakage bounds relaxed first and tightened in stages (continuation, :mod:`.stage`).  For
+displacement objectives of two joints every block also refines a two-lobe loop in both senses
+without the star-shape constraint (:func:`~.starts.two_lobe_starts`, canonical in blocks 0-3,
+seeded beyond): loops that cross themselves, lobes turning against the middle, once around
+every point (:func:`~.winding.max_winding`); in Purcell's GSP-like box they reach twice the
+best star-shaped loop.  The runs go in order, each block's free runs first.
+
+A run ends after its relaxed first stage (``"stopped"`` in its record) where going on cannot
+pay: its value there is below the best run so far that passed the full check (tightening the
+bounds only lowers the value of a basin: ``"below_best"``), its loop winds twice
+(``"winds_twice"``: tightening does not unwind it), or it ended in the loop (up to phase,
+:func:`same_loop`) where an earlier run of its kind ended its first stage
+(``"same_as_start_J"``).  Every decision rests on earlier runs only, so k starts are still a
+prefix of 2k.  A run whose end meets the leakage bounds at the search's steps but not at the
+reported evaluation's (:data:`REPORTED_STEPS`; large 3D loops) is polished at the latter's.
+With ``workers > 1`` the first stages of all runs are computed on worker processes and
+replayed (:mod:`.parallel`): the same optimum, bit for bit.
+
+The best feasible point wins.  A planar
 Fourier optimum is returned started at the phase where the reference link points along its
 mean heading (:func:`~.starts.align_phase`), so that its body frame at the start is the mean
 body frame; it is evaluated by :func:`geoswim.kinematic.metric.evaluate_gait` in the mean
@@ -79,6 +93,8 @@ MAX_BOUND = 1e6
 MIN_BOUND = 1e-12  # below the round-off of a reconstructed cycle a bound cannot be checked
 
 
+#: Magnus steps per cycle of the reported evaluation (``evaluate_gait``'s default).
+REPORTED_STEPS = 400
 #: Most worker processes of one search.
 MAX_WORKERS = 64
 #: Samples per cycle on which two loops are compared (:func:`same_loop`).
@@ -166,8 +182,9 @@ def optimize_gait(
     (``length_unit``) bound the per-cycle motion other than the objective's (``None``: the
     defaults of the module docstring -- translation objectives and spatial rotation objectives
     both ``1e-3``; planar ``theta`` none; ``math.inf``: no bound);
-    ``joint_limits`` gives (low, high) per joint.  ``callback(iteration, value, gait, best)``
-    runs after every iteration (``value`` and ``gait`` the current iterate's, ``best`` the
+    ``joint_limits`` gives (low, high) per joint; ``workers`` processes compute the runs'
+    first stages (the same result; serial where a ``callback`` is given).
+    ``callback(iteration, value, gait, best)`` runs after every iteration (``value`` and ``gait`` the current iterate's, ``best`` the
     ``(value, gait)`` of the best gait so far within the sampled constraints and the leakage
     bounds, ``None`` while there is none; the full check runs once, at the end);
     returning True stops the search, which then returns the best feasible gait so far,
@@ -240,6 +257,7 @@ def optimize_gait(
         )
 
     leader: list[tuple[float, Array]] = []  # the best kept point within the bounds so far
+    best_run = [-math.inf]  # the best end point of a run that passed the full check
 
     def consider(it: Iterate, free: bool) -> None:
         kept.append((it.value, it.leak_ok, it.p, free))
@@ -275,8 +293,10 @@ def optimize_gait(
     def stop_reason(k: int, i: int, x: Array, free: bool) -> str | None:
         """Why the run of start ``k`` ends after stage ``i`` (module docstring), or None."""
         v = float(problem.value(x))
-        if leader and v < leader[0][0]:
+        if v < best_run[0]:
             return "below_best"
+        if objective != "efficiency" and not problem.winds_once(x, free):
+            return "winds_twice"  # tightening the leakage bounds does not unwind a loop
         if i == 0:
             a = problem.basis(basis_t)[0] @ x.reshape(chain.n_joints, -1).T
             for j, q, was_free in basins:
@@ -296,9 +316,7 @@ def optimize_gait(
             history.append({"start": k, "iteration": it[0], "value": r.value})
             consider(r, free)
             top = (leader[0][0], problem.gait(leader[0][1])) if leader else None
-            if callback is not None and callback(
-                len(history), r.value, problem.gait(r.p), top
-            ):
+            if callback is not None and callback(len(history), r.value, problem.gait(r.p), top):
                 raise _Cancelled
 
         if first is None:  # serial: the first stage here, as stage.first_stage does it
@@ -329,14 +347,25 @@ def optimize_gait(
                 stopped = stop_reason(k, i, x, free)
                 if stopped is not None:
                     break
+        ok = feasible(x, True, free)
+        if stopped is None and ok and not reported_leak_ok(x):
+            # the leakage met at the search's steps but not at the reported evaluation's:
+            # polish at the latter's steps (large loops need them)
+            x, message = run_stage(
+                problem, x, free, 1.0, REPORTED_STEPS // 2, max_iterations,
+                lambda xk: keep(Iterate.at(problem, xk, free)),
+            )  # fmt: skip
+            ok = feasible(x, True, free)
         v = float(problem.value(x))
         consider(Iterate.at(problem, x, free, v), free)
+        if ok and reported_leak_ok(x):  # the pruning bound: what pick() would accept
+            best_run[0] = max(best_run[0], v)
         runs.append(
             {
                 "start": k,
                 "value": v,
                 "iterations": it[0],
-                "feasible": feasible(x, True, free),
+                "feasible": ok,
                 "star_shaped": not free,
                 "stopped": stopped,
                 "gait": problem.gait(x, f"start {k}" + (" (free)" if free else "")),
@@ -361,7 +390,7 @@ def optimize_gait(
             firsts = list(first_stages(spec, [(q, f) for _, q, f in jobs], steps, max_iterations,
                                        workers))  # fmt: skip
         try:
-            for (k, q, free), first in zip(jobs, firsts):
+            for (k, q, free), first in zip(jobs, firsts, strict=True):
                 refine(k, q, free, None if first is None else first())
         except _Cancelled:
             cancelled = True

@@ -77,7 +77,9 @@ class Iterate:
     violation: float
 
     @classmethod
-    def at(cls, problem: GaitObjective, p: Array, free: bool, value: float | None = None) -> Iterate:
+    def at(
+        cls, problem: GaitObjective, p: Array, free: bool, value: float | None = None
+    ) -> Iterate:
         """The record of ``p`` (its ``value`` if known) in the problem's current stage."""
         v = float(problem.value(p)) if value is None else value
         return cls(p.copy(), v, problem.leak_ok(p), problem.violation(p, free))
@@ -112,6 +114,4 @@ def first_stage(
         max_iterations,
         lambda xk: out.append(Iterate.at(problem, xk, free)),
     )
-    return StageOne(
-        out, x, message, problem.n_simulations - sims, problem.n_gradients - grads
-    )
+    return StageOne(out, x, message, problem.n_simulations - sims, problem.n_gradients - grads)
