@@ -184,12 +184,12 @@ def optimize_gait(
     both ``1e-3``; planar ``theta`` none; ``math.inf``: no bound);
     ``joint_limits`` gives (low, high) per joint; ``workers`` processes compute the runs'
     first stages (the same result; serial where a ``callback`` is given).
-    ``callback(iteration, value, gait, best)`` runs after every iteration (``value`` and ``gait`` the current iterate's, ``best`` the
-    ``(value, gait)`` of the best gait so far within the sampled constraints and the leakage
-    bounds, ``None`` while there is none; the full check runs once, at the end);
-    returning True stops the search, which then returns the best feasible gait so far,
-    flagged ``cancelled`` (if none met the leakage bounds yet, the best valid one, its leakage
-    in ``leakage_rotation`` / ``leakage_translation``)."""
+    ``callback(iteration, value, gait, best)`` runs after every iteration (``value`` and
+    ``gait`` the current iterate's, ``best`` the ``(value, gait)`` of the best gait so far
+    within the sampled constraints and the leakage bounds, ``None`` while there is none; the
+    full check runs once, at the end); returning True stops the search, which then returns
+    the best feasible gait so far, flagged ``cancelled`` (if none met the leakage bounds yet,
+    the best valid one, its leakage in ``leakage_rotation`` / ``leakage_translation``)."""
     from geoswim.kinematic.metric import evaluate_gait, power_metric
 
     if not isinstance(chain, LinkChain):
