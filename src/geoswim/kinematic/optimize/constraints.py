@@ -33,7 +33,8 @@ the motion and the path length alike.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
@@ -135,6 +136,20 @@ class ShapeConstraints:
         self._Bs, self._dBs = self.basis(ts)
         self._cons_cache = {}
         self._seg_cache = (b"", None)
+
+    @contextmanager
+    def denser(self, factor: int) -> Iterator[None]:
+        """The shape constraints sampled ``factor`` times as densely within the block
+        (adaptive refinement where a loop dips through a constraint between samples)."""
+        if factor == 1:
+            yield
+            return
+        n = self._Bs.shape[0]
+        self._set_samples(factor * n)
+        try:
+            yield
+        finally:
+            self._set_samples(n)
 
     def margins(self, p: Array, samples: int) -> dict[str, float]:
         """Smallest value of each kind of shape constraint on ``samples`` shapes per cycle:

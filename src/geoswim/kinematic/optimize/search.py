@@ -93,6 +93,9 @@ MAX_BOUND = 1e6
 MIN_BOUND = 1e-12  # below the round-off of a reconstructed cycle a bound cannot be checked
 
 
+#: Factor by which a run's end that dips through a shape constraint between the samples is
+#: refined with denser samples.
+DENSER = 4
 #: Magnus steps per cycle of the reported evaluation (``evaluate_gait``'s default).
 REPORTED_STEPS = 400
 #: Most worker processes of one search.
@@ -241,26 +244,27 @@ def optimize_gait(
     runs: list[dict[str, Any]] = []
     # every point SLSQP visits, with its value and whether it met the leakage bounds (read
     # from the evaluation SLSQP just made): checked for the rest once, at the end, best first
-    kept: list[tuple[float, bool, Array, bool]] = []
+    kept: list[tuple[float, bool, Array, bool, int]] = []
+    density = [1]  # how many times as densely as usual the shape constraints are sampled now
     cancelled = False
     tol = 1e-7
 
-    def feasible(p: Array, leak: bool = True, free: bool = False) -> bool:
+    def feasible(p: Array, leak: bool = True, free: bool = False, dense: bool = True) -> bool:
         """Constraints met at the samples, (``leak``) the leakage bounds met, the loop once
-        around (displacement objectives; ``free``: a loop that is not star-shaped) and every
-        shape valid on a dense sample (the cheap tests first)."""
+        around (displacement objectives; ``free``: a loop that is not star-shaped) and
+        (``dense``) every shape valid on a dense sample (the cheap tests first)."""
         return (
             problem.violation(p, free) <= tol
             and (not leak or problem.leak_ok(p))
             and (objective == "efficiency" or problem.winds_once(p, free))
-            and problem.shapes_valid(p)
+            and (not dense or problem.shapes_valid(p))
         )
 
     leader: list[tuple[float, Array]] = []  # the best kept point within the bounds so far
     best_run = [-math.inf]  # the best end point of a run that passed the full check
 
     def consider(it: Iterate, free: bool) -> None:
-        kept.append((it.value, it.leak_ok, it.p, free))
+        kept.append((it.value, it.leak_ok, it.p, free, density[0]))
         if it.leak_ok and (not leader or it.value > leader[0][0]) and it.violation <= tol:
             leader[:] = [(it.value, it.p)]
 
@@ -277,12 +281,13 @@ def optimize_gait(
         """The best kept point that is feasible (``leak``: with the leakage bounds, which the
         optimiser's coarser reconstruction screened and the reported evaluation confirms),
         and whether it came from a free (not star-shaped) refinement."""
-        for _, leak_ok, p, free in sorted(kept, key=lambda c: -c[0]):
+        for _, leak_ok, p, free, factor in sorted(kept, key=lambda c: -c[0]):
             if not (leak_ok or not leak):
                 continue
             problem.orient(p)  # the star shape in the loop's own sense, not the last start's
-            if feasible(p, False, free) and (not leak or reported_leak_ok(p)):
-                return p, free
+            with problem.denser(factor):  # checked as densely as it was refined
+                if feasible(p, False, free) and (not leak or reported_leak_ok(p)):
+                    return p, free
         return None
 
     stages = stages_of(problem)
@@ -348,16 +353,28 @@ def optimize_gait(
                 if stopped is not None:
                     break
         ok = feasible(x, True, free)
-        if stopped is None and ok and not reported_leak_ok(x):
-            # the leakage met at the search's steps but not at the reported evaluation's:
-            # polish at the latter's steps (large loops need them)
-            x, message = run_stage(
-                problem, x, free, 1.0, REPORTED_STEPS // 2, max_iterations,
-                lambda xk: keep(Iterate.at(problem, xk, free)),
-            )  # fmt: skip
-            ok = feasible(x, True, free)
-        v = float(problem.value(x))
-        consider(Iterate.at(problem, x, free, v), free)
+        # valid at the samples, not between them (a fast pass close to a constraint): refine
+        # with the shape constraints sampled DENSER times as densely, and check it so
+        factor = DENSER if stopped is None and not ok and feasible(x, True, free, False) else 1
+        with problem.denser(factor):
+            density[0] = factor
+            if factor > 1:
+                x, message = run_stage(
+                    problem, x, free, 1.0, steps, max_iterations,
+                    lambda xk: keep(Iterate.at(problem, xk, free)),
+                )  # fmt: skip
+                ok = feasible(x, True, free)
+            if stopped is None and ok and not reported_leak_ok(x):
+                # the leakage met at the search's steps but not at the reported evaluation's:
+                # polish at the latter's steps (large loops need them)
+                x, message = run_stage(
+                    problem, x, free, 1.0, REPORTED_STEPS // 2, max_iterations,
+                    lambda xk: keep(Iterate.at(problem, xk, free)),
+                )  # fmt: skip
+                ok = feasible(x, True, free)
+            v = float(problem.value(x))
+            consider(Iterate.at(problem, x, free, v), free)
+            density[0] = 1
         if ok and reported_leak_ok(x):  # the pruning bound: what pick() would accept
             best_run[0] = max(best_run[0], v)
         runs.append(
