@@ -16,7 +16,7 @@
   for, the roll coefficient halved and doubled, and the thesis's printed drag.
 
 .venv/bin/python benchmarks/optimize_gait.py [--scipy] [--seeds 20] [--case CASE] [--primitives]
-    [--leakage] [--two-lobe] [--workers 2]
+    [--leakage] [--two-lobe] [--workers 2] [--starts 8]
 
 Times are wall and CPU seconds; the CPU is the main process's only (the workers' first stages
 are not in it), so with ``--workers 2`` the wall time is the one to read; ``--workers 1``
@@ -38,6 +38,7 @@ import numpy as np
 from scipy.optimize import minimize
 from threadpoolctl import threadpool_limits
 
+from geoswim.core.errors import GeoswimError
 from geoswim.core.files import write_text_atomic
 from geoswim.core.hydro import RFTDrag, slender_roll_ratio
 from geoswim.core.jsonio import to_jsonable
@@ -60,12 +61,13 @@ PURCELL = {
 }
 
 
+PURCELL_STARTS = [STARTS]  # --starts: the Purcell cases' starts
 WORKERS = [2]  # --workers: processes for the runs' first stages (the optimum is the same)
 
 
 def _purcell(seed: int, kw: dict[str, Any]) -> Any:
     return optimize_gait(
-        purcell(1 / 3), order=ORDER, starts=STARTS, seed=seed, length_unit="total",
+        purcell(1 / 3), order=ORDER, starts=PURCELL_STARTS[0], seed=seed, length_unit="total",
         workers=WORKERS[0], **kw,
     )  # fmt: skip
 
@@ -81,6 +83,7 @@ def _record(res: Any, wall: float, cpu: float, load: float, seed: int) -> dict[s
     g = res.gait
     return {
         "seed": seed,
+        "starts": len({r["start"] for r in res.starts}),
         "value": res.value,
         "active": res.active,
         "displacement_per_cycle": res.evaluation.displacement_per_cycle,
@@ -142,9 +145,13 @@ def scipy_two_lobe() -> list[dict[str, Any]]:
         return FourierGait(P[:, 0], P[:, 1 : K + 1], P[:, K + 1 :], 1.0)
 
     def motion(p: Any) -> Any:
-        ev = evaluate_gait(
-            chain, gait(p), direction="x", length_unit="total", frame="mean", steps_per_cycle=96
-        )
+        try:
+            ev = evaluate_gait(
+                chain, gait(p), direction="x", length_unit="total", frame="mean",
+                steps_per_cycle=96,
+            )  # fmt: skip
+        except GeoswimError:  # links cross at an iterate: backwards, far outside the bounds
+            return np.array([-1.0, 1.0, 1.0])
         return np.asarray(ev.displacement_per_cycle)
 
     cons = [{"type": "ineq", "fun": lambda p: 2.5 - np.abs(gait(p).alpha(ts)).ravel()},
@@ -194,8 +201,10 @@ def main() -> None:
     ap.add_argument("--case", choices=sorted(PURCELL), help="only this Purcell case")
     ap.add_argument("--leakage", action="store_true", help="only the stored primitives' leakage")
     ap.add_argument("--workers", type=int, default=2, help="optimize_gait's worker processes")
+    ap.add_argument("--starts", type=int, default=STARTS, help="the Purcell cases' starts")
     args = ap.parse_args()
     WORKERS[0] = args.workers
+    PURCELL_STARTS[0] = args.starts
     out: dict[str, Any] = {}
     cases = {k: v for k, v in PURCELL.items() if args.case in (None, k)}
     alone = (args.leakage or args.two_lobe) and not args.primitives
@@ -244,7 +253,8 @@ def main() -> None:
             print("leakage", drag, json.dumps(to_jsonable(rows)), flush=True)
     folder = Path(__file__).parent / "results"
     folder.mkdir(exist_ok=True)
-    name = "optimize_gait" + (f"_{args.case}" if args.case else "") + ".json"
+    name = "optimize_gait" + (f"_{args.case}" if args.case else "")
+    name += (f"_starts{args.starts}" if args.starts != STARTS else "") + ".json"
     write_text_atomic(folder / name, json.dumps(to_jsonable(out), indent=2) + "\n")
 
 

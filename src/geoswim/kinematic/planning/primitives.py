@@ -86,36 +86,36 @@ def _stored(
 # offset, cos, sin of each stored primitive (period 1)
 _COEFFICIENTS: dict[str, tuple[list[float], list[list[float]], list[list[float]]]] = {
     "translation-x-optimal": (
-        [3.14572274, -2.08455774],
+        [2.89812166, 0.67584421],
         [
-            [2.61910585, 0.39826879, -0.01777175, -0.4587596],
-            [-0.52215422, -0.26167333, 0.03223999, 0.00274115],
+            [2.72904337, 0.19593842, 0.19607609, 0.06140176],
+            [0.21853081, -1.18924121, 0.49103228, 0.45421945],
         ],
         [
-            [1.21370995, -0.34133938, -0.02365103, -0.08512836],
-            [1.10735911, -0.3141432, -0.01172552, -0.00586855],
+            [0.2757441, -0.38833011, -0.00538743, 0.16841522],
+            [-1.54163848, -0.0277865, -1.97034371, -0.14398593],
         ],
     ),
     "translation-y-optimal": (
-        [4.03384887, -0.88991083],
+        [2.81840297, 0.61636965],
         [
-            [1.77085008, 0.30776148, 0.00985377, -0.04415308],
-            [1.49790203, 0.3012899, 0.12823853, -0.05479907],
+            [0.77880983, 0.41832633, 0.47526182, 0.98219907],
+            [-0.85031762, 1.16869508, 1.15386267, 0.51346516],
         ],
         [
-            [-1.24965093, 0.02186301, 0.1471412, 0.16366151],
-            [-1.56827246, 0.0700612, 0.07228227, 0.16079233],
+            [-1.94145213, 0.56852073, 0.74935507, 0.48811137],
+            [1.52586411, 0.06687247, 0.29500582, 0.35877851],
         ],
     ),
     "translation-z-optimal": (
-        [5.24756828, -0.00130186],
+        [2.24711795, 0.09439032],
         [
-            [0.1507992, 0.40593412, -0.01278342, 0.00777993],
-            [2.88525026, 0.12392997, -0.06769487, -0.22852435],
+            [1.65062616, -0.5334333, -1.89686625, -0.94752654],
+            [0.08494751, 0.04790499, -0.0628962, -0.01105528],
         ],
         [
-            [1.19912191, -0.10343427, -0.03349744, -0.00441585],
-            [-0.36459934, 0.48137964, 0.026515, -0.41915249],
+            [-0.21082336, 0.40142655, 0.12417861, 0.55324875],
+            [1.87975097, 0.15391639, -0.93418123, 0.49754954],
         ],
     ),
     "rotate-x-optimal": (
@@ -156,15 +156,18 @@ _COEFFICIENTS: dict[str, tuple[list[float], list[list[float]], list[list[float]]
 
 #: The largest pure motion along and about each body axis of
 #: :func:`~geoswim.kinematic.bodies.swimmer3d` (RFT, c_n = 2 c_t, the default roll
-#: coefficient), found by ``optimize_gait(swimmer3d(), direction=AXIS, order=4, starts=8,
-#: seed=0)`` (``benchmarks/optimize_gait.py --primitives``): leakage bounds 1e-3 rad and 1e-3
-#: link lengths per cycle in the mean frame (:mod:`geoswim.kinematic.netmotion`), so their
-#: motion per cycle does not depend on where the cycle starts; coefficients rounded to 8
-#: decimals.  ``rotate-z-optimal`` is the mirror image of ``rotate-x-optimal`` under the
-#: swimmer's symmetry (the half turn about (x + z)/sqrt(2), which reverses the chain and maps
-#: ``(alpha_1 - pi, alpha_2)`` to ``(-alpha_2, alpha_1 - pi)``): the search with seed 0 found
-#: only 0.0245 rad per cycle about z, against 2.124 about x.  :data:`OPTIMISED_AXES` names each
-#: one's axis; :func:`pure_motions` measures them.
+#: coefficient) that the search found, by ``optimize_gait(swimmer3d(), direction=AXIS,
+#: order=4, starts=8, seed=0)`` (``benchmarks/optimize_gait.py --primitives``): leakage bounds
+#: 1e-3 rad and 1e-3 link lengths per cycle in the mean frame
+#: (:mod:`geoswim.kinematic.netmotion`), so their motion per cycle does not depend on where
+#: the cycle starts; coefficients rounded to 8 decimals.  The translations and
+#: ``rotate-y-optimal`` come from the current search; ``rotate-x-optimal`` from the search of
+#: commit 1415384 (the current one finds 0.7005 rad per cycle about x with seed 0, a loop
+#: that winds once; its larger free loops wind twice), and ``rotate-z-optimal`` is its mirror
+#: image under the swimmer's symmetry (the half turn about (x + z)/sqrt(2), which reverses
+#: the chain and maps ``(alpha_1 - pi, alpha_2)`` to ``(-alpha_2, alpha_1 - pi)``; the search
+#: finds 0.6701 about z).  :data:`OPTIMISED_AXES` names each one's axis; :func:`pure_motions`
+#: measures them.
 OPTIMISED_GAITS: dict[str, FourierGait] = {
     name: _stored(name, *coefficients) for name, coefficients in _COEFFICIENTS.items()
 }
