@@ -74,6 +74,7 @@ def first_stages(
     while the workers compute the later ones)."""
     blob = pickle.dumps(spec)
     key = hashlib.sha256(blob).digest()
+    workers = min(workers, len(jobs))  # no idle processes
     pool = _pool(workers)
     futures = [pool.submit(_run, key, blob, p0, free, steps, max_iterations) for p0, free in jobs]
 
