@@ -119,7 +119,14 @@ def figures_purcell(ds: xr.Dataset) -> dict[str, PlotResult]:
     ax = plot.axes[0]
     for line, colour in zip(ax.lines, COLOURS, strict=True):
         line.set_color(colour)
-    ax.legend(ax.lines, list(OBJECTIVES), loc="lower left", fontsize=7, framealpha=0.8)
+    lines = list(ax.lines)
+    (lo, hi), *_ = _RUNS[OBJECTIVES[0]]["joint_limits"]  # the box, the same for both joints
+    box = ax.plot([lo, hi, hi, lo, lo], [lo, lo, hi, hi, lo], ls=":", lw=1, color="0.3")[0]
+    # below the map: the loops fill it
+    ax.legend(
+        [*lines, box], [*OBJECTIVES, f"box |alpha| <= {hi:g}"], loc="upper center",
+        bbox_to_anchor=(0.5, -0.14), ncol=2, fontsize=7, frameon=False,
+    )  # fmt: skip
     return {"beyond_purcell.png": plot}
 
 
