@@ -57,6 +57,7 @@ from geoswim.kinematic.netmotion import check_frame, net_motion
 
 __all__ = [
     "DIRECTIONS",
+    "EVALUATION_STEPS",
     "GaitEvaluation",
     "constant_speed",
     "energy_per_cycle",
@@ -67,6 +68,9 @@ __all__ = [
 ]
 
 Array = NDArray[np.float64]
+
+#: Magnus steps per cycle of :func:`evaluate_gait` by default.
+EVALUATION_STEPS = 400
 
 #: Directions along which displacement and efficiency are measured; ``None`` (the default of
 #: :func:`evaluate_gait`) means the length of the net translation ``||p||``.
@@ -306,7 +310,7 @@ def evaluate_gait(
     *,
     direction: str | None = None,
     length_unit: LengthUnit = "link",
-    steps_per_cycle: int = 400,
+    steps_per_cycle: int = EVALUATION_STEPS,
     samples: int | None = None,
     frame: str = "start",
 ) -> GaitEvaluation:

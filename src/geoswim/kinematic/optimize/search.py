@@ -17,7 +17,7 @@ bounds only lowers the value of a basin: ``"below_best"``), its loop winds twice
 :func:`same_loop`) where an earlier run of its kind ended its first stage
 (``"same_as_start_J"``).  Every decision rests on earlier runs only, so k starts are still a
 prefix of 2k.  A run whose end meets the leakage bounds at the search's steps but not at the
-reported evaluation's (:data:`REPORTED_STEPS`; large 3D loops) is polished at the latter's.
+reported evaluation's (:data:`EVALUATION_STEPS`; large 3D loops) is polished at the latter's.
 With ``workers > 1`` the first stages of all runs are computed on worker processes and
 replayed (:mod:`.parallel`): the same optimum, bit for bit.
 
@@ -53,6 +53,7 @@ from geoswim.core.units import LengthUnit
 from geoswim.core.validate import choice, in_range, integer
 from geoswim.gaits import FourierGait, Gait
 from geoswim.kinematic.bodies import LinkChain
+from geoswim.kinematic.metric import EVALUATION_STEPS
 from geoswim.kinematic.optimize.basis import Basis, fourier_params
 from geoswim.kinematic.optimize.constraints import JOINT_MARGIN
 from geoswim.kinematic.optimize.objective import GaitObjective, directions
@@ -96,8 +97,6 @@ MIN_BOUND = 1e-12  # below the round-off of a reconstructed cycle a bound cannot
 #: Factor by which a run's end that dips through a shape constraint between the samples is
 #: refined with denser samples.
 DENSER = 4
-#: Magnus steps per cycle of the reported evaluation (``evaluate_gait``'s default).
-REPORTED_STEPS = 400
 #: Most worker processes of one search.
 MAX_WORKERS = 64
 #: Samples per cycle on which two loops are compared (:func:`same_loop`).
@@ -368,7 +367,7 @@ def optimize_gait(
                 # the leakage met at the search's steps but not at the reported evaluation's:
                 # polish at the latter's steps (large loops need them)
                 x, message = run_stage(
-                    problem, x, free, 1.0, REPORTED_STEPS // 2, max_iterations,
+                    problem, x, free, 1.0, EVALUATION_STEPS // 2, max_iterations,
                     lambda xk: keep(Iterate.at(problem, xk, free)),
                 )  # fmt: skip
                 ok = feasible(x, True, free)
