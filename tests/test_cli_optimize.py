@@ -54,6 +54,24 @@ def test_written_gait_simulates_to_the_reported_numbers(cli, capsys, tmp_path):
     assert sim["final_rotation"] == pytest.approx(d[2], abs=1e-12)
 
 
+def test_workers_print_the_serial_numbers(cli, capsys, tmp_path):
+    """``--workers 2`` writes the same gait and prints the same fields as one process, but
+    for the effort counts and the time."""
+    outs = []
+    for n in ("1", "2"):
+        code, out, _ = cli(
+            "optimize-gait", "purcell", "--order", "2", "--starts", "2", "--workers", n,
+            "--out", str(tmp_path / f"w{n}.toml"), "--json",
+        )  # fmt: skip
+        assert code == 0
+        outs.append(json.loads(out))
+    effort = {"seconds", "n_simulations", "n_gradients", "gait_file"}
+    assert {k: v for k, v in outs[0].items() if k not in effort} == {
+        k: v for k, v in outs[1].items() if k not in effort
+    }
+    assert (tmp_path / "w1.toml").read_text() == (tmp_path / "w2.toml").read_text()
+
+
 def test_joint_limits_option_bounds_every_joint(cli, capsys, tmp_path):
     path = tmp_path / "box.toml"
     code, out, _ = cli(
@@ -78,6 +96,8 @@ def test_joint_limits_option_bounds_every_joint(cli, capsys, tmp_path):
         (["--joint-limits", "1", "-1"], "--joint-limits"),
         (["--joint-limits", "0.5", "0.5"], "--joint-limits"),
         (["--joint-limits", "nan", "1"], "--joint-limits"),
+        (["--workers", "0"], "--workers"),
+        (["--workers", "1000"], "--workers"),
     ],
 )
 def test_bad_input_is_one_line_exit_2(cli, capsys, tmp_path, args, word):

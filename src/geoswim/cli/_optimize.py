@@ -86,6 +86,7 @@ def register(app: typer.Typer, magnetic_app: typer.Typer) -> None:
 
         from geoswim.gaits import save_gait
         from geoswim.kinematic.optimize import optimize_gait
+        from geoswim.kinematic.optimize.search import MAX_WORKERS
 
         objective = choice("--objective", objective, ("displacement", "efficiency"))
         basis = choice("--basis", basis, ("fourier", "spline"))
@@ -96,6 +97,8 @@ def register(app: typer.Typer, magnetic_app: typer.Typer) -> None:
             raise GeoswimError(f"--starts must be at least 1, got {starts}")
         if seed < 0:
             raise GeoswimError(f"--seed must be >= 0, got {seed}")
+        if not 1 <= workers <= MAX_WORKERS:
+            raise GeoswimError(f"--workers must be between 1 and {MAX_WORKERS}, got {workers}")
         if joint_limits is not None:
             lo, hi = joint_limits
             if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
