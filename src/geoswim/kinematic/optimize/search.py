@@ -259,7 +259,9 @@ def optimize_gait(
             and (not dense or problem.shapes_valid(p))
         )
 
-    leader: list[tuple[float, Array]] = []  # the best kept point within the bounds so far
+    # the best kept point within the sampled constraints and the bounds so far (the
+    # callback's ``best``; pruning uses ``best_run``, which passed the full check)
+    leader: list[tuple[float, Array]] = []
     best_run = [-math.inf]  # the best end point of a run that passed the full check
 
     def consider(it: Iterate, free: bool) -> None:
@@ -323,17 +325,15 @@ def optimize_gait(
             if callback is not None and callback(len(history), r.value, problem.gait(r.p), top):
                 raise _Cancelled
 
+        problem.orient(p0)
+        set_stage(problem, steps, stages[0])
         if first is None:  # serial: the first stage here, as stage.first_stage does it
-            problem.orient(p0)
-            set_stage(problem, steps, stages[0])
             consider(Iterate.at(problem, p0, free), free)
             x, message = run_stage(
                 problem, p0, free, stages[0], steps, max_iterations,
                 lambda xk: keep(Iterate.at(problem, xk, free)),
             )  # fmt: skip
         else:
-            problem.orient(p0)
-            set_stage(problem, steps, stages[0])
             consider(first.iterates[0], free)
             for r in first.iterates[1:]:
                 keep(r)
