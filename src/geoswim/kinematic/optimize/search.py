@@ -59,7 +59,14 @@ from geoswim.kinematic.optimize.constraints import JOINT_MARGIN
 from geoswim.kinematic.optimize.objective import GaitObjective, directions
 from geoswim.kinematic.optimize.parallel import first_stages
 from geoswim.kinematic.optimize.result import GaitOptimum
-from geoswim.kinematic.optimize.stage import Iterate, StageOne, run_stage, set_stage, stages_of
+from geoswim.kinematic.optimize.stage import (
+    Iterate,
+    StageOne,
+    first_stage,
+    run_stage,
+    set_stage,
+    stages_of,
+)
 from geoswim.kinematic.optimize.starts import align_phase, block_start, two_lobe_starts
 
 __all__ = ["MAX_BOUND", "PURE_TOLERANCE", "optimize_gait", "same_loop"]
@@ -325,21 +332,22 @@ def optimize_gait(
             if callback is not None and callback(len(history), r.value, problem.gait(r.p), top):
                 raise _Cancelled
 
-        problem.orient(p0)
-        set_stage(problem, steps, stages[0])
-        if first is None:  # serial: the first stage here, as stage.first_stage does it
-            consider(Iterate.at(problem, p0, free), free)
-            x, message = run_stage(
-                problem, p0, free, stages[0], steps, max_iterations,
-                lambda xk: keep(Iterate.at(problem, xk, free)),
-            )  # fmt: skip
-        else:
-            consider(first.iterates[0], free)
-            for r in first.iterates[1:]:
+        def take(r: Iterate, i: int) -> None:
+            if i == 0:  # the start is kept, not counted as an iteration
+                consider(r, free)
+            else:
                 keep(r)
-            x, message = first.x, first.message
+
+        if first is None:  # serial: each record kept as it is made
+            first = first_stage(problem, p0, free, steps, max_iterations, take)
+        else:  # computed by a worker: replayed in the same order, in the same stage
+            problem.orient(p0)
+            set_stage(problem, steps, stages[0])
+            for i, r in enumerate(first.iterates):
+                take(r, i)
             problem.n_simulations += first.n_simulations
             problem.n_gradients += first.n_gradients
+        x, message = first.x, first.message
         stopped = None
         for i, scale in enumerate(stages):  # continuation: relaxed leakage bounds first
             if i:

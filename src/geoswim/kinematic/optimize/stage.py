@@ -98,20 +98,26 @@ class StageOne:
 
 
 def first_stage(
-    problem: GaitObjective, p0: Array, free: bool, steps: int, max_iterations: int
+    problem: GaitObjective,
+    p0: Array,
+    free: bool,
+    steps: int,
+    max_iterations: int,
+    on_record: Callable[[Iterate, int], None] | None = None,
 ) -> StageOne:
-    """The first stage of the run from ``p0`` (module docstring), on its own."""
+    """The first stage of the run from ``p0`` (module docstring); ``on_record(r, i)`` is
+    called with each record as it is made (``i = 0`` the start), as the serial search
+    keeps them."""
     sims, grads = problem.n_simulations, problem.n_gradients
     problem.orient(p0)
     set_stage(problem, steps, stages_of(problem)[0])
-    out = [Iterate.at(problem, p0, free)]
-    x, message = run_stage(
-        problem,
-        p0,
-        free,
-        stages_of(problem)[0],
-        steps,
-        max_iterations,
-        lambda xk: out.append(Iterate.at(problem, xk, free)),
-    )
+    out: list[Iterate] = []
+
+    def record(p: Array) -> None:
+        out.append(Iterate.at(problem, p, free))
+        if on_record is not None:
+            on_record(out[-1], len(out) - 1)
+
+    record(p0)
+    x, message = run_stage(problem, p0, free, stages_of(problem)[0], steps, max_iterations, record)
     return StageOne(out, x, message, problem.n_simulations - sims, problem.n_gradients - grads)

@@ -40,8 +40,10 @@ BLOCK = 12
 COARSE_STEPS = 16
 #: Blocks over which the canonical loops are spread.
 LIBRARY_BLOCKS = 4
-#: Directions of the canonical two-lobe loops' lobes: both diagonals and both axes.
+#: Directions of the canonical two-lobe loops' lobes (both diagonals and both axes, one per
+#: library block), and their pinch and size (:func:`two_lobe`).
 TWO_LOBE_AXES = (np.pi / 4, -np.pi / 4, 0.0, np.pi / 2)
+TWO_LOBE_SHAPE = (0.25, 0.95)
 
 Array = NDArray[np.float64]
 
@@ -145,7 +147,7 @@ def canonical_loops(problem: GaitObjective) -> list[Array]:
         for s in (0.6, 0.9)
     ]
     out = [c + w * np.column_stack(loop) for loop in uv]
-    return out + [two_lobe(problem, phi0, 0.25, 0.95) for phi0 in TWO_LOBE_AXES]
+    return out + [two_lobe(problem, phi0, *TWO_LOBE_SHAPE) for phi0 in TWO_LOBE_AXES]
 
 
 def _shrunk(problem: GaitObjective, p: Array, free: bool = False) -> Array | None:
@@ -188,8 +190,8 @@ def two_lobe_starts(problem: GaitObjective, seed: int, block: int) -> list[Array
     shape (the two-lobe "dumbbell" family of Raz and Avron 2007)."""
     if problem.chain.n_joints != 2 or problem.objective == "efficiency":
         return []
-    if block < LIBRARY_BLOCKS:
-        loop = canonical_loops(problem)[-LIBRARY_BLOCKS + block]
+    if block < len(TWO_LOBE_AXES):
+        loop = two_lobe(problem, TWO_LOBE_AXES[block], *TWO_LOBE_SHAPE)
     else:
         rng = np.random.default_rng([seed, block, 1])
         loop = two_lobe(
